@@ -1,0 +1,1 @@
+"""Drivers: the common Policy interface and baselines."""

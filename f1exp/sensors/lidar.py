@@ -1,0 +1,78 @@
+"""The LiDAR model (beam geometry, noise, range limits) and the scan preprocessing.
+
+`preprocess_scan` is the single function that turns a raw scan into the agent's observation; the
+simulated env and the ROS 2 driver node both call it, so a policy sees the same thing on the real car.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class LidarSensor:
+    """A planar scanning LiDAR (Hokuyo UST-10LX class by default, see conf/env/default.yaml).
+
+    Beam i points at `-fov/2 + i * fov / (beams - 1)` from the car's heading (f1tenth_gym's
+    convention), from a sensor `offset` metres ahead of base_link (the rear-axle centre).
+    """
+
+    beams: int
+    fov: float
+    max_range: float
+    min_range: float
+    noise_std: float
+    offset: float
+
+    def __post_init__(self) -> None:
+        if self.beams < 2:
+            raise ValueError(f"env.lidar.beams must be >= 2, got {self.beams}")
+        if not 0.0 < self.fov <= 2.0 * np.pi:
+            raise ValueError(f"env.lidar.fov must be in (0, 2*pi], got {self.fov}")
+        if not 0.0 <= self.min_range < self.max_range:
+            raise ValueError(
+                f"need 0 <= env.lidar.min_range < env.lidar.max_range, got "
+                f"{self.min_range} and {self.max_range}"
+            )
+        if self.noise_std < 0.0:
+            raise ValueError(f"env.lidar.noise_std must be >= 0, got {self.noise_std}")
+
+    @property
+    def angle_increment(self) -> float:
+        return self.fov / (self.beams - 1)
+
+    def angles(self) -> np.ndarray:
+        """Beam angles relative to the heading, radians, shape (beams,)."""
+        return -0.5 * self.fov + np.arange(self.beams) * self.angle_increment
+
+    def measure(self, true_ranges: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """What the sensor reports for exact ray-cast distances: Gaussian noise, then clipping."""
+        ranges = np.asarray(true_ranges, dtype=np.float64)
+        if self.noise_std > 0.0:
+            ranges = ranges + rng.normal(0.0, self.noise_std, size=ranges.shape)
+        return np.clip(ranges, self.min_range, self.max_range)
+
+
+def preprocess_scan(ranges: np.ndarray, max_range: float, downsample: int) -> np.ndarray:
+    """Raw scan (metres) -> observation in [0, 1], shape (len(ranges) // downsample,), float32.
+
+    Cleaning follows what a driver must assume of a real sensor: NaN (no return) and +inf (beyond
+    range) read as max_range, negative or -inf values (driver errors) read as 0 (an obstacle at
+    the sensor: the safe assumption). Downsampling takes the minimum of each group of `downsample`
+    neighbouring beams, so a thin obstacle is never averaged away.
+    """
+    if downsample < 1:
+        raise ValueError(f"env.lidar.downsample must be >= 1, got {downsample}")
+    r = np.asarray(ranges, dtype=np.float32)
+    if r.ndim != 1:
+        raise ValueError(f"a scan must be 1-D, got shape {r.shape}")
+    if r.shape[0] % downsample:
+        raise ValueError(
+            f"env.lidar.downsample={downsample} must divide the beam count {r.shape[0]}"
+        )
+    r = np.where(np.isnan(r) | (r == np.inf), max_range, r)
+    r = np.clip(np.nan_to_num(r, neginf=0.0), 0.0, max_range)
+    r = r.reshape(-1, downsample).min(axis=1)
+    return (r / max_range).astype(np.float32)
