@@ -1,7 +1,7 @@
 """The LiDAR model (beam geometry, noise, range limits) and the scan preprocessing.
 
 `preprocess_scan` is the single function that turns a raw scan into the agent's observation; the
-simulated env and the ROS 2 driver node both call it, so a policy sees the same thing on the real car.
+simulated env and the ROS 2 driver node both call it, so a policy sees the same thing on the car.
 """
 
 from __future__ import annotations

@@ -37,6 +37,6 @@ class VehicleParams:
             if getattr(self, name) <= 0:
                 raise ValueError(f"vehicle.{name} must be > 0, got {getattr(self, name)}")
         if not self.s_min < 0 < self.s_max:
-            raise ValueError(f"need vehicle.s_min < 0 < vehicle.s_max, got {self.s_min}, {self.s_max}")
+            raise ValueError(f"need vehicle.s_min < 0 < s_max, got {self.s_min}, {self.s_max}")
         if not self.v_min < self.v_max:
-            raise ValueError(f"need vehicle.v_min < vehicle.v_max, got {self.v_min}, {self.v_max}")
+            raise ValueError(f"need vehicle.v_min < v_max, got {self.v_min}, {self.v_max}")
