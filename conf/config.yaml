@@ -1,0 +1,32 @@
+# The one config every entry point composes (f1exp-train, f1exp-eval, f1exp-drive, make_env).
+# Groups: one folder each under conf/; experiments/ and sweeps/ at the repository root join the
+# search path (F1EXP_ROOT is set by the entry points before Hydra starts).
+defaults:
+  - _self_
+  - track: random
+  - sim: mujoco
+  - vehicle: f1tenth
+  - env: default
+  - reward: progress
+  - agent: dreamer
+  - model: cpu
+  - encoder: mlp
+  - trainer: default
+  - eval: default
+  - logger: tensorboard
+  - optional ros: default
+  - hydra: default
+  - optional experiments: null
+  - optional sweeps: null
+
+seed: 0
+# auto = CUDA when present, else CPU
+device: auto
+# checkpoint to evaluate or drive with (agent=dreamer)
+checkpoint: null
+# a run directory to continue training from (f1exp-train resume=RUN_DIR)
+resume: null
+
+hydra:
+  searchpath:
+    - file://${oc.env:F1EXP_ROOT,.}

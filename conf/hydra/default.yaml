@@ -1,0 +1,11 @@
+# Where runs go: runs/<entry point>/<date_time>, multirun jobs numbered below their sweep folder.
+run:
+  dir: runs/${hydra.job.name}/${now:%Y-%m-%d_%H-%M-%S}
+sweep:
+  dir: runs/${hydra.job.name}/multirun/${now:%Y-%m-%d_%H-%M-%S}
+  subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+job:
+  chdir: false
+  config:
+    override_dirname:
+      exclude_keys: [sweeps, experiments, resume]

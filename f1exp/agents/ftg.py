@@ -1,0 +1,87 @@
+"""Follow-the-gap: the classic F1TENTH reactive driver, as a baseline `Policy`.
+
+Per scan: keep the forward field of view, inflate the closest obstacle into a "bubble" of beams
+set to zero (so the car keeps its half-width off the wall), find the widest run of beams that are
+farther than `gap_threshold`, and steer toward the deepest point of that gap (averaged over the
+beams within `aim_window` metres of the deepest, which keeps the aim away from a single far
+spike). Speed falls with the steering angle and with the free distance straight ahead.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from f1exp.agents.actions import ActionScaler
+from f1exp.agents.policy import Policy
+from f1exp.sensors.lidar import LidarSensor
+
+
+class FollowTheGap(Policy):
+    def __init__(
+        self,
+        lidar: LidarSensor,
+        downsample: int,
+        actions: ActionScaler,
+        field_of_view: float,
+        bubble_radius: float,
+        gap_threshold: float,
+        aim_window: float,
+        steer_gain: float,
+        speed_max: float,
+        speed_min: float,
+        corner_slowdown: float,
+        brake_distance: float,
+    ) -> None:
+        beams = lidar.beams // downsample
+        # Centre angle of each min-pooled group of `downsample` raw beams.
+        raw = lidar.angles()
+        self.angles = raw[: beams * downsample].reshape(beams, downsample).mean(axis=1)
+        self.max_range = lidar.max_range
+        self.actions = actions
+        self.forward = np.abs(self.angles) <= 0.5 * field_of_view
+        self.bubble_radius = bubble_radius
+        self.gap_threshold = gap_threshold
+        self.aim_window = aim_window
+        self.steer_gain = steer_gain
+        self.speed_max = speed_max
+        self.speed_min = speed_min
+        self.corner_slowdown = corner_slowdown
+        self.brake_distance = brake_distance
+        self.increment = float(np.mean(np.diff(self.angles)))
+
+    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        ranges = np.asarray(obs["lidar"], dtype=np.float64) * self.max_range
+        free = np.where(self.forward, ranges, 0.0)
+
+        # Bubble: zero every beam whose hit point lies within bubble_radius of the closest one.
+        idx = np.flatnonzero(self.forward)
+        closest = idx[np.argmin(ranges[idx])]
+        d = max(ranges[closest], 1e-3)
+        half_width = np.arctan2(self.bubble_radius, d)
+        free[np.abs(self.angles - self.angles[closest]) <= half_width] = 0.0
+
+        start, stop = _widest_run(free > self.gap_threshold)
+        if stop <= start:  # boxed in: head for the farthest beam we have
+            target_angle = self.angles[int(np.argmax(ranges * self.forward))]
+        else:
+            gap = free[start:stop]
+            deep = gap >= gap.max() - self.aim_window
+            target_angle = float(np.mean(self.angles[start:stop][deep]))
+
+        steer = float(np.clip(self.steer_gain * target_angle, -1.0, 1.0)) * self.actions.steer_max
+        ahead = float(np.min(ranges[np.abs(self.angles) <= 2 * abs(self.increment) + 1e-9]))
+        corner = 1.0 - self.corner_slowdown * abs(steer) / self.actions.steer_max
+        brake = min(1.0, ahead / self.brake_distance)
+        speed = self.speed_min + (self.speed_max - self.speed_min) * max(0.0, corner) * brake
+        return self.actions.to_action(steer, speed)
+
+
+def _widest_run(mask: np.ndarray) -> tuple[int, int]:
+    """[start, stop) of the longest run of True in mask; (0, 0) if there is none."""
+    padded = np.concatenate([[False], mask, [False]]).astype(np.int8)
+    edges = np.flatnonzero(np.diff(padded))
+    if edges.size == 0:
+        return 0, 0
+    starts, stops = edges[0::2], edges[1::2]
+    k = int(np.argmax(stops - starts))
+    return int(starts[k]), int(stops[k])

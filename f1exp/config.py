@@ -1,0 +1,30 @@
+"""Where the config lives and how code outside a Hydra app composes it."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+from omegaconf import DictConfig
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+CONF_DIR = REPO_ROOT / "conf"
+
+
+def set_search_root() -> None:
+    """Let conf/config.yaml find experiments/ and sweeps/: its hydra.searchpath reads F1EXP_ROOT."""
+    os.environ.setdefault("F1EXP_ROOT", str(REPO_ROOT))
+
+
+def compose(overrides: Sequence[str] = ()) -> DictConfig:
+    """The same config the entry points compose, from Python (Hydra's compose API)."""
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    set_search_root()
+    if GlobalHydra.instance().is_initialized():  # inside a running Hydra app
+        return hydra_compose(config_name="config", overrides=list(overrides))
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
+        return hydra_compose(config_name="config", overrides=list(overrides))

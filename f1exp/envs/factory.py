@@ -1,0 +1,84 @@
+"""Build a RaceEnv from the composed config: the one place env objects are instantiated."""
+
+from __future__ import annotations
+
+from functools import partial
+
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from f1exp.agents.actions import ActionScaler
+from f1exp.envs.race_env import EpisodeRules, RaceEnv
+from f1exp.envs.rewards import Reward
+from f1exp.sensors.lidar import LidarSensor
+
+
+def build_lidar(env_cfg: DictConfig) -> LidarSensor:
+    c = env_cfg.lidar
+    return LidarSensor(
+        beams=int(c.beams),
+        fov=float(c.fov),
+        max_range=float(c.max_range),
+        min_range=float(c.min_range),
+        noise_std=float(c.noise_std),
+        offset=float(c.offset),
+    )
+
+
+def build_actions(env_cfg: DictConfig) -> ActionScaler:
+    a = env_cfg.action
+    return ActionScaler(steer_max=float(a.steer_max), v_min=float(a.v_min), v_max=float(a.v_max))
+
+
+def build_track(track_cfg: DictConfig, seed: int | None = None):
+    """Instantiate the track; `seed` replaces track.seed (random tracks regenerated per episode)."""
+    kwargs = {"seed": seed} if seed is not None else {}
+    cfg = OmegaConf.masked_copy(track_cfg, [k for k in track_cfg if k != "new_each_episode"])
+    return instantiate(cfg, **kwargs)
+
+
+def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
+    env_cfg = cfg.env
+    lidar = build_lidar(env_cfg)
+    vehicle = instantiate(cfg.vehicle)
+    track = build_track(cfg.track)
+    sim_factory = partial(instantiate(cfg.sim), vehicle=vehicle, lidar=lidar)
+    terms = {name: instantiate(term) for name, term in cfg.reward.terms.items()}
+    rules = EpisodeRules(
+        start_mode=str(env_cfg.start.mode),
+        start_s=float(env_cfg.start.s),
+        start_lateral=float(env_cfg.start.lateral),
+        start_speed=float(env_cfg.start.speed),
+        terminate_on_collision=bool(env_cfg.terminate_on_collision),
+        time_limit=float(env_cfg.time_limit),
+        max_laps=None if env_cfg.max_laps is None else int(env_cfg.max_laps),
+        wrong_way_distance=float(env_cfg.wrong_way.distance),
+        wrong_way_terminate=bool(env_cfg.wrong_way.terminate),
+    )
+    track_factory = None
+    if cfg.track.get("new_each_episode", False):
+        track_factory = partial(build_track, cfg.track)
+    downsample = int(env_cfg.lidar.downsample)
+    if lidar.beams % downsample:
+        raise ValueError(
+            f"env.lidar.downsample={downsample} must divide env.lidar.beams={lidar.beams}"
+        )
+    return RaceEnv(
+        track=track,
+        sim_factory=lambda t: sim_factory(track=t),
+        lidar=lidar,
+        downsample=downsample,
+        actions=build_actions(env_cfg),
+        reward=Reward(terms),
+        rules=rules,
+        speed_scale=float(env_cfg.speed_scale),
+        track_factory=track_factory,
+        render_mode=render_mode,
+    )
+
+
+def make_env(*overrides: str, render_mode: str | None = None) -> RaceEnv:
+    """`f1exp.make_env("track=oval", "env.lidar.beams=540")`: the trainer's config, composed."""
+    from f1exp.config import compose
+
+    return build_env(compose(overrides), render_mode=render_mode)

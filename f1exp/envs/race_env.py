@@ -1,0 +1,198 @@
+"""RaceEnv: one car on one track, driven from LiDAR, as a Gymnasium environment."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from f1exp.agents.actions import ActionScaler
+from f1exp.envs.laps import LapCounter
+from f1exp.envs.rewards import Reward, StepContext
+from f1exp.sensors.lidar import LidarSensor
+from f1exp.sensors.observation import build_observation, observation_space
+from f1exp.sim.base import CarState, SimBackend
+
+
+@dataclass(frozen=True)
+class EpisodeRules:
+    """Start rule and episode ends (conf/env/default.yaml)."""
+
+    start_mode: str  # "fixed" or "random"
+    start_s: float
+    start_lateral: float
+    start_speed: float
+    terminate_on_collision: bool
+    time_limit: float
+    max_laps: int | None
+    wrong_way_distance: float
+    wrong_way_terminate: bool
+
+    def __post_init__(self) -> None:
+        if self.start_mode not in ("fixed", "random"):
+            raise ValueError(f"env.start.mode must be 'fixed' or 'random', got {self.start_mode!r}")
+        if self.time_limit <= 0:
+            raise ValueError(f"env.time_limit must be > 0 s, got {self.time_limit}")
+        if self.max_laps is not None and self.max_laps < 1:
+            raise ValueError(f"env.max_laps must be >= 1 or null, got {self.max_laps}")
+
+
+class RaceEnv(gym.Env):
+    """Observation: see f1exp.sensors.observation. Action: Box(-1, 1, (2,)) = (steering, speed).
+
+    `track_factory(seed)` is given when the track should change every episode (random tracks);
+    `sim_factory(track)` builds the backend for a track.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
+
+    def __init__(
+        self,
+        track,
+        sim_factory: Callable[[Any], SimBackend],
+        lidar: LidarSensor,
+        downsample: int,
+        actions: ActionScaler,
+        reward: Reward,
+        rules: EpisodeRules,
+        speed_scale: float,
+        track_factory: Callable[[int], Any] | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.sim_factory = sim_factory
+        self.track_factory = track_factory
+        self.lidar = lidar
+        self.downsample = downsample
+        self.actions = actions
+        self.reward = reward
+        self.rules = rules
+        self.speed_scale = speed_scale
+        self.observation_space = observation_space(lidar.beams, downsample)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        self._use_track(track)
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.sim.control_dt)}
+
+    def _use_track(self, track) -> None:
+        if getattr(self, "sim", None) is not None:
+            self.sim.close()
+        self.track = track
+        self.sim = self.sim_factory(track)
+        self.laps = LapCounter(track.length, self.rules.wrong_way_distance)
+
+    # -- gymnasium API -------------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if self.track_factory is not None:
+            self._use_track(self.track_factory(int(self.np_random.integers(2**31))))
+        options = options or {}
+        if "pose" in options:
+            pose = np.asarray(options["pose"], dtype=np.float64).reshape(3)
+        else:
+            s0 = self.rules.start_s
+            if self.rules.start_mode == "random":
+                s0 = float(self.np_random.uniform(0.0, self.track.length))
+            pose = self.track.pose_at(s0, self.rules.start_lateral)
+        state = self.sim.reset(pose, speed=float(options.get("speed", self.rules.start_speed)))
+        self.t = 0.0
+        self.steps = 0
+        self.prev_action = np.zeros(2, dtype=np.float32)
+        s, _, _ = self.track.project(state.pose[:2])
+        self.laps.reset(float(s), self.t)
+        self.trajectory = [state.pose[:2].copy()]
+        scan = self.lidar.measure(self.sim.scan(), self.np_random)
+        self._last_scan = scan
+        return self._observe(state, scan), self._info(state, scan, collision=False)
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float32).reshape(2)
+        steer, speed = self.actions.to_command(action)
+        state = self.sim.step(steer, speed)
+        self.t += self.sim.control_dt
+        self.steps += 1
+        scan = self.lidar.measure(self.sim.scan(), self.np_random)
+        self._last_scan = scan
+        self.trajectory.append(state.pose[:2].copy())
+
+        s, lateral, heading = self.track.project(state.pose[:2])
+        delta = self.laps.update(float(s), self.t)
+        collision = bool(self.sim.collision)
+        ctx = StepContext(
+            delta_progress=delta,
+            track_length=self.track.length,
+            dt=self.sim.control_dt,
+            speed=state.speed,
+            heading_error=float((state.yaw - heading + np.pi) % (2 * np.pi) - np.pi),
+            lateral=float(lateral),
+            half_width=self._half_width(float(s), float(lateral)),
+            collision=collision,
+            action=action,
+            prev_action=self.prev_action,
+        )
+        reward, parts = self.reward(ctx)
+        self.prev_action = np.clip(action, -1.0, 1.0)
+
+        wrong_way = self.laps.wrong_way
+        terminated = (collision and self.rules.terminate_on_collision) or (
+            wrong_way and self.rules.wrong_way_terminate
+        )
+        laps_done = self.rules.max_laps is not None and self.laps.laps >= self.rules.max_laps
+        truncated = not terminated and (self.t >= self.rules.time_limit - 1e-9 or laps_done)
+        info = self._info(state, scan, collision)
+        info["reward_terms"] = parts
+        return self._observe(state, scan), reward, terminated, truncated, info
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        from f1exp.sim.render import render_topdown
+
+        return render_topdown(
+            self.track,
+            self.sim.state.pose,
+            scan_ranges=self._last_scan,
+            lidar=self.lidar,
+            trajectory=np.asarray(self.trajectory),
+        )
+
+    def close(self) -> None:
+        self.sim.close()
+
+    # -- helpers -------------------------------------------------------------------------------
+
+    def _half_width(self, s: float, lateral: float) -> float:
+        i = int(np.searchsorted(self.track.s, s, side="right") - 1) % len(self.track.s)
+        return float(self.track.w_left[i] if lateral >= 0 else self.track.w_right[i])
+
+    def _observe(self, state: CarState, scan: np.ndarray) -> dict[str, np.ndarray]:
+        return build_observation(
+            scan,
+            state.speed,
+            state.steer,
+            self.prev_action,
+            max_range=self.lidar.max_range,
+            downsample=self.downsample,
+            speed_scale=self.speed_scale,
+            steer_max=self.actions.steer_max,
+        )
+
+    def _info(self, state: CarState, scan: np.ndarray, collision: bool) -> dict[str, Any]:
+        total = self.laps.progress
+        return {
+            "pose": state.pose,
+            "speed": float(state.speed),
+            "scan": scan,
+            "progress": float(total % 1.0),
+            "total_progress": float(total),
+            "lap": self.laps.laps,
+            "lap_times": list(self.laps.lap_times),
+            "collision": collision,
+            "wrong_way": self.laps.wrong_way,
+            "time": self.t,
+        }

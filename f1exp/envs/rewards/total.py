@@ -1,0 +1,22 @@
+"""The weighted sum of the configured reward terms."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from f1exp.envs.rewards.terms import RewardTerm, StepContext
+
+
+class Reward:
+    def __init__(self, terms: Mapping[str, RewardTerm]) -> None:
+        if not terms:
+            raise ValueError("reward.terms is empty: configure at least one reward term")
+        for name, term in terms.items():
+            if not isinstance(term, RewardTerm):
+                raise TypeError(f"reward.terms.{name} is not a RewardTerm: {type(term).__name__}")
+        self.terms = dict(terms)
+
+    def __call__(self, ctx: StepContext) -> tuple[float, dict[str, float]]:
+        """Total reward and each weighted term (for logging as reward/<name>)."""
+        parts = {name: term.weight * term(ctx) for name, term in self.terms.items()}
+        return float(sum(parts.values())), parts
