@@ -1,0 +1,58 @@
+"""A trained DreamerV3 agent as a `Policy`: one observation at a time, recurrent state kept.
+
+Used by f1exp-eval, the periodic evaluation in training and the ROS 2 driver node.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from f1exp.agents.policy import Policy
+
+
+class DreamerPolicy(Policy):
+    def __init__(self, agent, device, explore: bool = False) -> None:
+        import torch
+
+        self.torch = torch
+        self.agent = agent
+        self.device = device
+        self.explore = explore
+        self.reset()
+
+    def reset(self) -> None:
+        self.state = self.agent.initial_state(1)
+        self.first = True
+
+    def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        torch = self.torch
+        batch = {
+            k: torch.as_tensor(np.asarray(v, np.float32)[None], device=self.device)
+            for k, v in obs.items()
+        }
+        first = torch.tensor([self.first], device=self.device)
+        action, self.state = self.agent.policy(batch, self.state, first, explore=self.explore)
+        self.first = False
+        return action[0].detach().cpu().numpy().astype(np.float32)
+
+    @classmethod
+    def from_checkpoint(cls, path, observation_space, device="cpu") -> DreamerPolicy:
+        """Load an agent saved by f1exp-train (the checkpoint carries its own config)."""
+        import gymnasium as gym
+        import torch
+        from omegaconf import OmegaConf
+
+        from f1exp.checkpoint import CheckpointError, load_checkpoint
+        from f1exp.dreamer import build_agent
+
+        payload = load_checkpoint(Path(path), map_location=str(device))
+        cfg = OmegaConf.create(payload["config"])
+        act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        agent = build_agent(cfg, observation_space, act_space, torch.device(device))
+        try:
+            agent.load_state_dict(payload["agent"])
+        except (RuntimeError, KeyError) as e:
+            raise CheckpointError(f"checkpoint {path} does not fit this agent: {e}") from e
+        return cls(agent, torch.device(device))

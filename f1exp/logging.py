@@ -1,0 +1,76 @@
+"""TensorBoard scalars/images/text under the run directory, and the console progress bar.
+
+The x-axis of every curve is the env step. On resume the writer purges events past the
+checkpoint's step, so a killed-and-resumed run draws one continuous curve.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+
+class Logger:
+    def __init__(self, run_dir: Path, cfg: DictConfig, total_steps: int, start_step: int = 0):
+        from torch.utils.tensorboard import SummaryWriter
+        from tqdm import tqdm
+
+        self.writer = SummaryWriter(
+            str(run_dir / cfg.logger.dir),
+            purge_step=start_step if start_step > 0 else None,
+            flush_secs=int(cfg.logger.flush_secs),
+        )
+        self.bar = tqdm(total=total_steps, initial=start_step, unit="step", dynamic_ncols=True)
+        self._means: dict[str, list[float]] = defaultdict(list)
+        self._postfix: dict[str, str] = {}
+        self._rate_step, self._rate_time, self._rate_updates = start_step, time.time(), 0
+
+    def config(self, cfg: DictConfig) -> None:
+        text = OmegaConf.to_yaml(cfg, resolve=True)
+        self.writer.add_text("config", "```\n" + text + "\n```", 0)
+
+    def hparams(self, hparams: dict[str, float | int | str], final: dict[str, float]) -> None:
+        """The run's main settings beside its final evaluation (TensorBoard's HParams tab)."""
+        self.writer.add_hparams(hparams, {f"hparam/{k}": v for k, v in final.items()}, run_name=".")
+
+    def scalar(self, tag: str, value: float, step: int) -> None:
+        self.writer.add_scalar(tag, float(value), step)
+
+    def accumulate(self, metrics: dict[str, float]) -> None:
+        """Collect per-update metrics; `write_means` logs their averages."""
+        for k, v in metrics.items():
+            self._means[k].append(float(v))
+
+    def write_means(self, step: int) -> None:
+        for k, values in self._means.items():
+            self.writer.add_scalar(k, float(np.mean(values)), step)
+        self._means.clear()
+
+    def rates(self, step: int, updates: int) -> tuple[float, float]:
+        """env steps/s and updates/s since the last call; logged as perf/*."""
+        now = time.time()
+        dt = max(now - self._rate_time, 1e-9)
+        sps = (step - self._rate_step) / dt
+        ups = (updates - self._rate_updates) / dt
+        self.scalar("perf/env_steps_per_s", sps, step)
+        self.scalar("perf/updates_per_s", ups, step)
+        self._rate_step, self._rate_time, self._rate_updates = step, now, updates
+        self._postfix["upd/s"] = f"{ups:.2f}"
+        return sps, ups
+
+    def image(self, tag: str, image_hwc: np.ndarray, step: int) -> None:
+        self.writer.add_image(tag, image_hwc, step, dataformats="HWC")
+
+    def progress(self, step: int, **postfix: str) -> None:
+        self._postfix.update(postfix)
+        self.bar.n = step
+        self.bar.set_postfix(self._postfix, refresh=True)
+
+    def close(self) -> None:
+        self.writer.flush()
+        self.writer.close()
+        self.bar.close()
