@@ -1,0 +1,189 @@
+"""The CommonRoad single-track (ST) vehicle model, its kinematic low-speed form, and RK4.
+
+Equations: M. Althoff, M. Koschi, S. Manzinger, "CommonRoad: Vehicle Models"
+(vehicleModels_commonRoad.pdf), single-track model with linear tyres and load transfer; input
+constraints as there: the steering rate is limited to [sv_min, sv_max] and stops at the angle
+limits, acceleration is limited to [-a_max, a_max] and, above v_switch, to a_max * v_switch / v
+(a power limit), and stops at the speed limits.
+
+The state is CommonRoad's, referred to the centre of gravity (CoG):
+    (x, y, delta, v, psi, r, beta) = CoG position, front steering angle, CoG speed along the
+    velocity direction psi + beta, yaw, yaw rate, slip angle at the CoG.
+
+Below `kinematic_below` m/s (0.5, f1tenth_gym's value; reversing is always kinematic there too)
+the tyre model's 1/v terms are singular, so, as f1tenth_gym (f1tenth_gym/envs/dynamic_models/
+single_track.py), the kinematic single-track model is used *at the CoG*: slip angle
+beta_hat = atan(tan(delta) lr / L), yaw rate v cos(beta_hat) tan(delta) / L. Yaw rate and slip
+are then not free: their derivatives are those of the kinematic values (ours are taken of
+beta_hat, f1tenth_gym mixes in the state's beta), so the ST model takes over at the switch
+with consistent values. The kinematic form at the CoG moves the rear axle exactly as the
+rear-axle kinematic model: it turns on radius L / tan(delta).
+
+Everything is plain Python floats: at 7 states the per-operation overhead of numpy arrays costs
+more than the arithmetic (measured: see the module's tests and experiments/bench_*.py).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from f1exp.sim.vehicle import VehicleParams
+
+GRAVITY = 9.81  # m/s^2, the value of CommonRoad's and f1tenth_gym's published test numbers
+
+State = tuple[float, float, float, float, float, float, float]
+
+
+class SingleTrackModel:
+    """Right-hand side and RK4 step of the ST model for one set of vehicle parameters."""
+
+    def __init__(self, vehicle: VehicleParams, kinematic_below: float) -> None:
+        if kinematic_below <= 0:
+            raise ValueError(f"sim.kinematic_below must be > 0 m/s, got {kinematic_below}")
+        self.vehicle = vehicle
+        self.kinematic_below = float(kinematic_below)
+        p = vehicle
+        self._L = p.wheelbase
+        self._lr_over_L = p.lr / p.wheelbase
+        # Factors of the ST yaw and slip equations (CommonRoad ST, f1tenth_gym single_track.py).
+        self._yaw_k = p.mu * p.m / (p.I * p.wheelbase)
+        self._slip_k = p.mu / p.wheelbase
+        self._limits = (p.s_min, p.s_max, p.sv_min, p.sv_max, p.v_min, p.v_max, p.v_switch, p.a_max)
+
+    # -- input constraints -----------------------------------------------------------------
+    def steer_rate_limit(self, delta: float, sv: float) -> float:
+        p = self.vehicle
+        if (delta <= p.s_min and sv <= 0.0) or (delta >= p.s_max and sv >= 0.0):
+            return 0.0
+        return min(max(sv, p.sv_min), p.sv_max)
+
+    def accel_limit(self, v: float, a: float) -> float:
+        p = self.vehicle
+        if (v <= p.v_min and a <= 0.0) or (v >= p.v_max and a >= 0.0):
+            return 0.0
+        upper = p.a_max * p.v_switch / v if v > p.v_switch else p.a_max
+        return min(max(a, -p.a_max), upper)
+
+    # -- right-hand sides ------------------------------------------------------------------
+    def kinematic(self, s: State, sv: float, a: float) -> State:
+        """Kinematic single-track derivative at the CoG (constrained inputs sv, a)."""
+        _, _, delta, v, psi, _, _ = s
+        L, k = self._L, self._lr_over_L
+        tan_d = math.tan(delta)
+        beta = math.atan(k * tan_d)
+        cos_b = math.cos(beta)
+        sec2_d = 1.0 / (math.cos(delta) ** 2)
+        beta_dot = k * sec2_d * sv / (1.0 + (k * tan_d) ** 2)
+        # d/dt of the kinematic yaw rate v cos(beta) tan(delta) / L
+        r_dot = (
+            a * cos_b * tan_d - v * math.sin(beta) * tan_d * beta_dot + v * cos_b * sec2_d * sv
+        ) / L
+        return (
+            v * math.cos(psi + beta),
+            v * math.sin(psi + beta),
+            sv,
+            a,
+            v * cos_b * tan_d / L,
+            r_dot,
+            beta_dot,
+        )
+
+    def dynamic(self, s: State, sv: float, a: float) -> State:
+        """ST derivative with linear tyres and longitudinal load transfer (needs v > 0)."""
+        _, _, delta, v, psi, r, beta = s
+        p = self.vehicle
+        lf, lr, h = p.lf, p.lr, p.h
+        # Normal-load terms: g lr - a h (front axle), g lf + a h (rear axle), times m / L.
+        glr = GRAVITY * lr - a * h
+        glf = GRAVITY * lf + a * h
+        front = p.C_Sf * glr
+        rear = p.C_Sr * glf
+        r_v = r / v
+        r_dot = self._yaw_k * (
+            lf * front * delta
+            + (lr * rear - lf * front) * beta
+            - (lf * lf * front + lr * lr * rear) * r_v
+        )
+        beta_dot = (self._slip_k / v) * (
+            front * delta - (rear + front) * beta + (rear * lr - front * lf) * r_v
+        ) - r
+        return (v * math.cos(psi + beta), v * math.sin(psi + beta), sv, a, r, r_dot, beta_dot)
+
+    def derivatives(self, s: State, sv: float, a: float) -> State:
+        """Constrained right-hand side: kinematic below `kinematic_below`, ST above.
+
+        The constraints are those of `steer_rate_limit` and `accel_limit`, inlined: this runs
+        four times per physics step."""
+        delta, v = s[2], s[3]
+        s_min, s_max, sv_min, sv_max, v_min, v_max, v_switch, a_max = self._limits
+        if (delta <= s_min and sv <= 0.0) or (delta >= s_max and sv >= 0.0):
+            sv = 0.0
+        elif sv < sv_min:
+            sv = sv_min
+        elif sv > sv_max:
+            sv = sv_max
+        if (v <= v_min and a <= 0.0) or (v >= v_max and a >= 0.0):
+            a = 0.0
+        else:
+            upper = a_max * v_switch / v if v > v_switch else a_max
+            a = upper if a > upper else (-a_max if a < -a_max else a)
+        if v < self.kinematic_below:
+            return self.kinematic(s, sv, a)
+        return self.dynamic(s, sv, a)
+
+    # -- integration -----------------------------------------------------------------------
+    def rk4(self, s: State, sv: float, a: float, dt: float) -> State:
+        """One classical Runge-Kutta step with the inputs held (constraints re-applied at every
+        stage, as CommonRoad and f1tenth_gym); the steering angle is kept inside its limits,
+        which a stage taken from inside the limits can overshoot by up to sv_max * dt."""
+        f = self.derivatives
+        x, y, d, v, psi, r, b = s
+        h2 = 0.5 * dt
+        k1 = f(s, sv, a)
+        k2 = f(
+            (x + h2 * k1[0], y + h2 * k1[1], d + h2 * k1[2], v + h2 * k1[3],
+             psi + h2 * k1[4], r + h2 * k1[5], b + h2 * k1[6]), sv, a,
+        )  # fmt: skip
+        k3 = f(
+            (x + h2 * k2[0], y + h2 * k2[1], d + h2 * k2[2], v + h2 * k2[3],
+             psi + h2 * k2[4], r + h2 * k2[5], b + h2 * k2[6]), sv, a,
+        )  # fmt: skip
+        k4 = f(
+            (x + dt * k3[0], y + dt * k3[1], d + dt * k3[2], v + dt * k3[3],
+             psi + dt * k3[4], r + dt * k3[5], b + dt * k3[6]), sv, a,
+        )  # fmt: skip
+        h6 = dt / 6.0
+        out = [s[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(7)]
+        p = self.vehicle
+        out[2] = min(max(out[2], p.s_min), p.s_max)
+        return tuple(out)
+
+    def rk4_amplification(self, dt: float) -> float:
+        """Largest RK4 amplification factor of the ST model's lateral (yaw rate, slip) modes.
+
+        They are stiffest at the lowest speed the ST model runs at (kinematic_below, where the
+        1/v terms peak); checked with no, full and full reverse acceleration (load transfer).
+        Above 1, a step of dt makes the integration blow up."""
+        p, v = self.vehicle, self.kinematic_below
+        worst = 0.0
+        for a in (-p.a_max, 0.0, p.a_max):
+            front = p.C_Sf * (GRAVITY * p.lr - a * p.h)
+            rear = p.C_Sr * (GRAVITY * p.lf + a * p.h)
+            jacobian = np.array(
+                [
+                    [-self._yaw_k * (p.lf**2 * front + p.lr**2 * rear) / v,
+                     self._yaw_k * (p.lr * rear - p.lf * front)],
+                    [self._slip_k * (rear * p.lr - front * p.lf) / v**2 - 1.0,
+                     -self._slip_k * (rear + front) / v],
+                ]
+            )  # fmt: skip
+            z = np.linalg.eigvals(jacobian) * dt
+            worst = max(worst, float(np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24).max()))
+        return worst
+
+    def kinematic_slip_and_yaw_rate(self, delta: float, v: float) -> tuple[float, float]:
+        """(beta, r) that the kinematic model implies for this steering angle and speed."""
+        beta = math.atan(self._lr_over_L * math.tan(delta))
+        return beta, v * math.cos(beta) * math.tan(delta) / self._L
