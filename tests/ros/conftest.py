@@ -84,3 +84,63 @@ def dds_env(monkeypatch):
         monkeypatch.setenv(key, env[key])
     monkeypatch.delenv("ROS_DISTRO", raising=False)
     return env
+
+
+class DdsPeer:
+    """The test's end of a DDS conversation: publishes scans/odom, records /drive with times."""
+
+    def __init__(self, settings) -> None:
+        import time
+
+        from f1exp.ros.dds_transport import DdsTransport
+        from f1exp.ros.settings import QosProfile, ros_domain_id
+
+        self.time = time
+        self.transport = t = DdsTransport(ros_domain_id())
+        m = self.msgs = t.msgs
+        # The peer listens reliably with a deep history so that no command goes unseen.
+        keep_all = QosProfile("reliable", 1000, "volatile")
+        self.publish_scan = t.publisher("/scan", m.LaserScan, settings.publish)
+        self.publish_odom = t.publisher("/ego_racecar/odom", m.Odometry, settings.publish)
+        self.publish_reset = t.publisher("/f1exp/reset", m.Empty, settings.event)
+        self.drives: list[tuple[float, object]] = []
+        t.subscribe("/drive", m.AckermannDriveStamped, self._on_drive, keep_all)
+
+    def _on_drive(self, msg) -> None:
+        self.drives.append((self.time.monotonic(), msg))
+
+    def spin_for(self, seconds: float) -> None:
+        end = self.time.monotonic() + seconds
+        while (left := end - self.time.monotonic()) > 0:
+            self.transport.spin_once(left)
+
+    def wait_for(self, predicate, timeout: float, what: str) -> None:
+        end = self.time.monotonic() + timeout
+        while not predicate():
+            left = end - self.time.monotonic()
+            if left <= 0:
+                raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+            self.transport.spin_once(min(left, 0.05))
+
+    def scan(self, ranges, angle_min=-2.35, increment=4.7 / 1079, stamp=0.0):
+        from f1exp.ros.convert import time_msg
+
+        m = self.msgs
+        return m.LaserScan(
+            header=m.Header(stamp=time_msg(m, stamp), frame_id="ego_racecar/laser"),
+            angle_min=angle_min,
+            angle_max=-angle_min,
+            angle_increment=increment,
+            range_max=30.0,
+            ranges=[float(r) for r in ranges],
+        )
+
+    def close(self) -> None:
+        self.transport.close()
+
+
+@pytest.fixture
+def dds_peer(dds_env, settings):
+    peer = DdsPeer(settings)
+    yield peer
+    peer.close()

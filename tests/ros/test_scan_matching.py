@@ -93,3 +93,10 @@ def test_unusable_geometry_is_refused_in_any_mode(matcher, n, angle_min, increme
 def test_bad_mode_names_the_key():
     with pytest.raises(ValueError, match="ros.driver.scan_mismatch"):
         ScanMatcher(LIDAR.angles(), "interpolate", TOL)
+
+
+def test_a_nan_geometry_is_reported_once(matcher, caplog):
+    with caplog.at_level(logging.INFO, logger="f1exp.ros.scan_matching"):
+        for _ in range(3):
+            assert matcher.match(ranges(1080), -2.35, float("nan")) is None
+    assert len(caplog.records) == 1

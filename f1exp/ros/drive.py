@@ -1,0 +1,106 @@
+"""`f1exp-drive agent=ftg|dreamer [checkpoint=PATH]`: the policy as a ROS 2 driver node.
+
+Subscribes ros.topics.scan / odom / reset / initialpose, publishes ros.topics.drive (see
+conf/ros/default.yaml and f1exp/ros/README.md). The model's LiDAR, action scaling and
+observation come from the same env config the policy was trained with (env.lidar, env.action,
+env.speed_scale); the car's limits from vehicle.*. On exit it publishes a last speed-0 command.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable
+
+import hydra
+from hydra.utils import instantiate
+from omegaconf import DictConfig
+
+from f1exp.agents.policy import Policy
+from f1exp.config import CONF_DIR, set_search_root
+from f1exp.ros.convert import time_msg
+from f1exp.ros.driver import CommandLimits, DriverNode
+from f1exp.ros.scan_matching import ScanMatcher
+from f1exp.ros.settings import ros_settings
+from f1exp.ros.transport import StopOnSignal, Transport, make_transport, spin
+
+log = logging.getLogger(__name__)
+
+
+def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = None) -> DriverNode:
+    """The driver node for the composed config; the policy from cfg.agent unless given."""
+    from f1exp.envs.factory import build_actions, build_lidar
+    from f1exp.sensors.observation import observation_space
+
+    lidar = build_lidar(cfg.env)
+    downsample = int(cfg.env.lidar.downsample)
+    if policy is None:
+        from f1exp.drivers import build_policy
+
+        threads = cfg.ros.driver.get("torch_threads")
+        if threads is not None and cfg.agent.name != "ftg":
+            import torch  # before the policy starts torch's thread pools
+
+            torch.set_num_threads(int(threads))
+
+        policy = build_policy(cfg, observation_space(lidar.beams, downsample))
+    d = cfg.ros.driver
+    vehicle = instantiate(cfg.vehicle)
+    cap = math.inf if d.max_speed is None else float(d.max_speed)
+    limits = CommandLimits(vehicle.s_min, vehicle.s_max, vehicle.v_min, min(vehicle.v_max, cap))
+    return DriverNode(
+        transport,
+        policy,
+        ros_settings(cfg.ros),
+        lidar=lidar,
+        downsample=downsample,
+        actions=build_actions(cfg.env),
+        speed_scale=float(cfg.env.speed_scale),
+        limits=limits,
+        matcher=ScanMatcher(lidar.angles(), str(d.scan_mismatch), float(d.angle_tolerance)),
+        watchdog_timeout=float(d.watchdog_timeout),
+    )
+
+
+def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -> None:
+    """Drive until `should_stop()` (default: SIGINT or SIGTERM)."""
+    settings = ros_settings(cfg.ros)
+    transport = make_transport(
+        settings.transport, str(cfg.ros.driver.node_name), settings.domain_id
+    )
+    try:
+        node = build_driver(cfg, transport)
+        log.info(
+            "driving with agent=%s on %s (domain %d): %s -> %s",
+            cfg.agent.name,
+            type(transport).__name__,
+            settings.domain_id,
+            settings.topics.scan,
+            settings.topics.drive,
+        )
+        try:
+            spin(
+                transport,
+                float(cfg.ros.driver.watchdog_period),
+                node.tick,
+                should_stop or StopOnSignal(),
+            )
+        finally:
+            node.publish(node.steer, 0.0, time_msg(transport.msgs, transport.now()))
+            log.info("stopped after %d scans", node.scans)
+    finally:
+        transport.close()
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
+def _main(cfg: DictConfig) -> None:
+    run_driver(cfg)
+
+
+def main() -> None:
+    set_search_root()
+    _main()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,99 @@
+"""The driver node as a process (`python -m f1exp.ros.drive agent=ftg`), over loopback DDS."""
+
+from __future__ import annotations
+
+import math
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+TIMEOUT = 0.1  # ros.driver.watchdog_timeout, s
+PERIOD = 0.01  # ros.driver.watchdog_period, s
+SCAN_DT = 0.025  # s between scans (40 Hz)
+STARTUP_S = 60.0  # imports and DDS discovery on a busy 2-core machine
+
+
+def corridor(n=1080, fov=4.7, half_width=1.0):
+    """Ranges from the middle of a straight corridor: r = half_width / |sin(angle)|, <= 30 m."""
+    a = np.linspace(-fov / 2, fov / 2, n)
+    with np.errstate(divide="ignore"):
+        return np.minimum(half_width / np.abs(np.sin(a)), 30.0)
+
+
+@pytest.fixture
+def driver(dds_env, dds_peer, tmp_path):
+    cmd = [sys.executable, "-m", "f1exp.ros.drive", "agent=ftg", "~track", "~sim"]
+    cmd += [f"hydra.run.dir={tmp_path}", "ros.transport=dds"]
+    proc = subprocess.Popen(
+        cmd, env=dds_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    try:
+        # Before its first scan the node publishes speed 0 every watchdog period.
+        dds_peer.wait_for(lambda: dds_peer.drives or proc.poll() is not None, STARTUP_S, "the node")
+        assert proc.poll() is None, proc.stdout.read()
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+        out = proc.communicate(timeout=30)[0]
+        print(out)
+
+
+def stream(peer, ranges_list, **kw):
+    for ranges in ranges_list:
+        peer.publish_scan(peer.scan(ranges, **kw))
+        peer.spin_for(SCAN_DT)
+
+
+def commands(peer, since=0.0):
+    return [(t, d.drive.steering_angle, d.drive.speed) for t, d in peer.drives if t >= since]
+
+
+def test_drives_then_watchdog_stops_when_scans_stop(driver, dds_peer):
+    assert all(speed == 0.0 for _, _, speed in commands(dds_peer))  # stopped until a scan
+    stream(dds_peer, [corridor()] * 40)
+    last_scan = dds_peer.time.monotonic() - SCAN_DT
+    moving = [c for c in commands(dds_peer) if c[2] > 0]
+    assert len(moving) >= 30  # one command per scan (a few may still be in flight)
+    assert all(abs(steer) < 0.05 for _, steer, _ in moving)  # straight down the corridor
+    dds_peer.spin_for(3 * TIMEOUT)
+    after = commands(dds_peer, since=last_scan)
+    stops = [t for t, _, speed in after if speed == 0.0]
+    assert stops, "no stop command after the scans stopped"
+    # Not before the timeout, and within the timeout plus one watchdog period and some slack
+    # for a loaded machine; then a stop every period.
+    assert TIMEOUT <= stops[0] - last_scan <= TIMEOUT + PERIOD + 0.05
+    assert all(speed == 0.0 for t, _, speed in after if t >= stops[0])
+    assert len(stops) >= 5
+    driver.send_signal(signal.SIGINT)
+    assert driver.wait(timeout=30) == 0
+
+
+def test_bad_scans_never_crash_the_node_nor_give_nan(driver, dds_peer):
+    good = corridor()
+    bad = {
+        "nan": np.full(1080, np.nan),
+        "inf": np.full(1080, np.inf),
+        "negative": np.full(1080, -1.0),
+        "-inf mix": np.where(np.arange(1080) % 2, -np.inf, good),
+    }
+    for ranges in bad.values():
+        stream(dds_peer, [ranges] * 4)
+    for n in (720, 1081, 1, 0, 4000):
+        stream(dds_peer, [corridor(n)] * 4, increment=4.7 / max(n - 1, 1))
+    stream(dds_peer, [good] * 4, increment=math.nan)
+    stream(dds_peer, [good] * 8)
+    assert driver.poll() is None
+    cmds = commands(dds_peer)
+    assert all(math.isfinite(steer) and math.isfinite(speed) for _, steer, speed in cmds)
+    assert all(abs(steer) <= 0.4189 + 1e-6 for _, steer, _ in cmds)
+    assert cmds[-1][2] > 0  # still driving on good scans
+    driver.send_signal(signal.SIGINT)
+    out = driver.communicate(timeout=30)[0]
+    assert driver.returncode == 0, out
+    assert "720 beams" in out and "resampling by angle" in out
+    assert "refusing scans of 0 beams" in out
+    assert out.count("every nan rad") == 1  # one line per change, not per scan

@@ -1,0 +1,170 @@
+"""DriverNode over an in-memory transport: pipeline, scaling, clamping, bad scans, watchdog."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from f1exp.agents.actions import ActionScaler
+from f1exp.agents.policy import Policy
+from f1exp.ros.driver import CommandLimits, DriverNode
+from f1exp.ros.scan_matching import ScanMatcher
+from f1exp.sensors.lidar import LidarSensor, preprocess_scan
+
+LIDAR = LidarSensor(beams=1080, fov=4.7, max_range=30.0, min_range=0.0, noise_std=0.0, offset=0.275)
+S_MAX = 0.4189
+ACTIONS = ActionScaler(steer_max=S_MAX, v_min=0.5, v_max=5.0)
+LIMITS = CommandLimits(-S_MAX, S_MAX, -5.0, 20.0)
+SPEED_SCALE = 5.0
+TIMEOUT = 0.1
+
+
+class ScriptedPolicy(Policy):
+    def __init__(self, action=(0.0, 0.0)):
+        self.action = np.asarray(action, dtype=np.float32)
+        self.seen: list[dict] = []
+        self.resets = 0
+
+    def act(self, obs):
+        self.seen.append(obs)
+        return self.action
+
+    def reset(self):
+        self.resets += 1
+
+
+class Clock:
+    t = 100.0
+
+    def __call__(self):
+        return self.t
+
+
+@pytest.fixture
+def rig(memory_transport, settings):
+    def make(action=(0.0, 0.0), limits=LIMITS, mode="resample"):
+        policy, clock = ScriptedPolicy(action), Clock()
+        node = DriverNode(
+            memory_transport,
+            policy,
+            settings,
+            lidar=LIDAR,
+            downsample=10,
+            actions=ACTIONS,
+            speed_scale=SPEED_SCALE,
+            limits=limits,
+            matcher=ScanMatcher(LIDAR.angles(), mode, 0.005),
+            watchdog_timeout=TIMEOUT,
+            clock=clock,
+        )
+        return node, policy, clock
+
+    return make
+
+
+def scan_msg(t, ranges, angle_min=-2.35, increment=4.7 / 1079, stamp_sec=5):
+    m = t.msgs
+    return m.LaserScan(
+        header=m.Header(stamp=m.Time(sec=stamp_sec, nanosec=250), frame_id="laser"),
+        angle_min=angle_min,
+        angle_increment=increment,
+        ranges=list(np.asarray(ranges, dtype=np.float64)),
+    )
+
+
+def odom_msg(t, speed):
+    m = t.msgs
+    return m.Odometry(twist=m.TwistWithCovariance(twist=m.Twist(linear=m.Vector3(x=speed))))
+
+
+def drives(t):
+    return [(d.drive.steering_angle, d.drive.speed) for d in t.published.get("/drive", [])]
+
+
+def test_scan_to_command_pipeline(rig, memory_transport):
+    t = memory_transport
+    node, policy, _ = rig(action=(0.5, 0.0))
+    ranges = np.linspace(1.0, 12.0, 1080)
+    t.deliver("/ego_racecar/odom", odom_msg(t, 2.5))
+    t.deliver("/scan", scan_msg(t, ranges))
+    obs = policy.seen[0]
+    np.testing.assert_array_equal(obs["lidar"], preprocess_scan(ranges, 30.0, 10))
+    assert obs["speed"][0] == pytest.approx(2.5 / SPEED_SCALE)
+    assert obs["steering"][0] == 0.0 and np.all(obs["prev_action"] == 0.0)
+    # a0 = 0.5 -> 0.5 x 0.4189 rad; a1 = 0 -> midway between 0.5 and 5.0 m/s.
+    assert drives(t) == [pytest.approx((0.20945, 2.75), rel=1e-6)]
+    stamp = t.published["/drive"][0].header.stamp
+    assert (stamp.sec, stamp.nanosec) == (5, 250)  # answers that scan
+    t.deliver("/scan", scan_msg(t, ranges))
+    assert policy.seen[1]["steering"][0] == pytest.approx(0.5, rel=1e-6)
+    np.testing.assert_array_equal(policy.seen[1]["prev_action"], [0.5, 0.0])
+
+
+def test_commands_are_clamped_and_never_nan(rig, memory_transport):
+    t = memory_transport
+    node, policy, _ = rig(action=(7.0, 3.0), limits=CommandLimits(-S_MAX, S_MAX, -5.0, 2.0))
+    t.deliver("/scan", scan_msg(t, np.full(1080, 5.0)))
+    assert drives(t)[-1] == pytest.approx((S_MAX, 2.0))  # steering limit, max_speed cap
+    policy.action = np.array([np.nan, np.nan], dtype=np.float32)
+    t.deliver("/scan", scan_msg(t, np.full(1080, 5.0)))
+    assert drives(t)[-1] == pytest.approx((0.0, 0.5))  # straight, slowest allowed target
+    np.testing.assert_array_equal(policy.seen[-1]["prev_action"], [1.0, 1.0])
+
+
+def test_bad_scans_neither_crash_nor_produce_nan(rig, memory_transport):
+    t = memory_transport
+    node, policy, _ = rig(action=(0.1, 0.2))
+    bad = np.full(1080, 4.0)
+    bad[::3], bad[1::7], bad[2::11] = np.nan, np.inf, -1.0
+    t.deliver("/scan", scan_msg(t, bad))
+    lidar = policy.seen[-1]["lidar"]
+    assert np.all(np.isfinite(lidar)) and lidar.min() == 0.0  # negative reads as an obstacle
+    for n in (1079, 720, 3000, 1):  # wrong lengths are resampled
+        t.deliver("/scan", scan_msg(t, np.full(n, np.nan), increment=4.7 / max(n - 1, 1)))
+        assert policy.seen[-1]["lidar"].shape == (108,)
+        np.testing.assert_array_equal(policy.seen[-1]["lidar"], 1.0)  # NaN = no return
+    before = len(drives(t))
+    t.deliver("/scan", scan_msg(t, []))  # nothing to resample: refused
+    t.deliver("/scan", scan_msg(t, np.full(1080, 3.0), increment=float("nan")))
+    assert len(drives(t)) == before
+    assert np.all(np.isfinite(drives(t)))
+
+
+def test_refuse_mode_publishes_nothing_for_mismatched_scans(rig, memory_transport):
+    t = memory_transport
+    node, policy, _ = rig(mode="refuse")
+    t.deliver("/scan", scan_msg(t, np.full(720, 3.0), increment=4.7 / 719))
+    assert drives(t) == [] and policy.seen == []
+
+
+def test_watchdog_stops_the_car(rig, memory_transport):
+    t = memory_transport
+    node, policy, clock = rig(action=(-0.5, 1.0))
+    node.tick()  # before any scan: stop
+    assert drives(t) == [(0.0, 0.0)]
+    t.deliver("/scan", scan_msg(t, np.full(1080, 5.0)))
+    assert drives(t)[-1] == pytest.approx((-0.5 * S_MAX, 5.0))
+    clock.t += 0.9 * TIMEOUT
+    node.tick()
+    assert len(drives(t)) == 2  # fresh enough: nothing added
+    clock.t += 0.2 * TIMEOUT
+    node.tick()
+    node.tick()  # and again every tick while scans stay away
+    assert drives(t)[2:] == [pytest.approx((-0.5 * S_MAX, 0.0))] * 2  # speed 0, steering held
+    # a refused scan does not feed the watchdog
+    node.matcher.mode = "refuse"
+    t.deliver("/scan", scan_msg(t, np.full(720, 5.0), increment=4.7 / 719))
+    node.tick()
+    assert drives(t)[-1][1] == 0.0
+
+
+def test_reset_topics_forget_the_policy_state(rig, memory_transport):
+    t = memory_transport
+    node, policy, _ = rig(action=(0.8, 0.0))
+    t.deliver("/scan", scan_msg(t, np.full(1080, 5.0)))
+    t.deliver("/f1exp/reset", t.msgs.Empty())
+    t.deliver("/scan", scan_msg(t, np.full(1080, 5.0)))
+    assert policy.resets == 1
+    assert policy.seen[-1]["steering"][0] == 0.0 and np.all(policy.seen[-1]["prev_action"] == 0)
+    t.deliver("/initialpose", t.msgs.PoseWithCovarianceStamped())
+    assert policy.resets == 2
