@@ -165,7 +165,7 @@ class SingleTrackModel:
 
         They are stiffest at the lowest speed the ST model runs at (kinematic_below, where the
         1/v terms peak); checked with no, full and full reverse acceleration (load transfer).
-        Above 1, a step of dt makes the integration blow up."""
+        Above 1, a step of dt makes the integration of decaying modes blow up."""
         p, v = self.vehicle, self.kinematic_below
         worst = 0.0
         for a in (-p.a_max, 0.0, p.a_max):
@@ -179,8 +179,12 @@ class SingleTrackModel:
                      -self._slip_k * (rear + front) / v],
                 ]
             )  # fmt: skip
+            # Decaying modes only: a growing one (oversteer under load transfer) grows anyway.
             z = np.linalg.eigvals(jacobian) * dt
-            worst = max(worst, float(np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24).max()))
+            z = z[z.real < 0]
+            if len(z):
+                amp = np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24)
+                worst = max(worst, float(amp.max()))
         return worst
 
     def kinematic_slip_and_yaw_rate(self, delta: float, v: float) -> tuple[float, float]:

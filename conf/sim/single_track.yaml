@@ -1,0 +1,26 @@
+# sim=single_track: CommonRoad single-track dynamics (as f1tenth_gym) on the shared MuJoCo walls:
+# the same LiDAR ray casting and wall contacts as sim=mujoco, a different car model.
+# See f1exp/sim/single_track.py, dynamics.py, controllers.py.
+_target_: f1exp.sim.single_track.SingleTrackBackend
+_partial_: true
+dt: 0.01                 # s per RK4 physics step (f1tenth_gym); RK4 is stable up to ~0.012 s at 0.5 m/s
+control_dt: 0.04         # s per env step (25 Hz), a whole multiple of dt
+kinematic_below: 0.5     # m/s: kinematic single-track model below this speed (f1tenth_gym)
+steer_delay_steps: 2     # physics steps the steering target is delayed (f1tenth_gym's buffer)
+steering:
+  controller: deadbeat   # deadbeat (full rate, lands on the target) | bang_bang (f1tenth_gym)
+  tolerance: 1.0e-4      # rad: bang_bang dead band (f1tenth_gym)
+speed_gain:              # P speed controller kp = factor * a_max / v_max (or / -v_min braking)
+  forward: 10.0          # f1tenth_gym, while driving forward
+  reverse: 2.0           # f1tenth_gym, while reversing
+lidar_height: 0.1        # m above the ground where the beams start (as sim=mujoco)
+lidar_near_range: 5.0    # m: first ray pass's cutoff (f1exp.sim.raycast; null: one pass)
+walls:                   # the shared scene's walls: keep equal to conf/sim/mujoco.yaml (parity)
+  _target_: f1exp.sim.scene.WallSpec
+  height: 0.3            # m
+  thickness: 0.05        # m, behind the road edge
+  ray_geoms: mesh        # mesh: ray-only triangle strips; box: the contact pieces
+  segments_per_mesh: 10  # wall segments per ray mesh
+  friction: 0.5          # unused here (no contact forces), required by the scene
+footprint:
+  center_offset: 0.1651  # m from base_link forward to the body box's centre: wheelbase / 2

@@ -1,0 +1,169 @@
+"""sim=single_track: the CommonRoad single-track model on the MuJoCo backend's walls.
+
+One geometry, two dynamics: walls, LiDAR and contacts come from the shared scene
+(f1exp.sim.scene.WallScene: the same wall geoms the MuJoCo backend builds, one mj_multiRay per
+scan through f1exp.sim.raycast.RayCaster, a footprint box for contacts); only the car's motion
+differs. Per control period (`control_dt`) the held targets pass f1tenth_gym's steering delay
+and controllers (f1exp.sim.controllers) at every physics step of `dt`, and the ST model
+(f1exp.sim.dynamics) advances one RK4 step.
+
+Pose contract: the model's state is at the centre of gravity (CommonRoad's reference point),
+reported as base_link = rear-axle centre, lr behind it along the heading. (f1tenth_gym reports
+its ST state's CoG position as the car's pose; here the two are kept apart.) `speed` is the
+velocity along the heading, v cos(beta), the same for every point of the car's axis.
+
+Contact: after every physics step the footprint is tested against the walls; on contact the
+car stops where it is (speed, yaw rate and dynamic slip zeroed, as f1tenth_gym does), the rest
+of the control period is skipped and `collision` stays True until the next step or reset.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from f1exp.sensors.lidar import LidarSensor
+from f1exp.sim.base import CarState, SimBackend
+from f1exp.sim.controllers import SpeedController, SteeringController, SteeringDelay
+from f1exp.sim.dynamics import SingleTrackModel
+from f1exp.sim.raycast import RayCaster
+from f1exp.sim.scene import Footprint, WallScene, WallSpec
+from f1exp.sim.vehicle import VehicleParams
+
+TWO_PI = 2.0 * math.pi
+
+
+def physics_steps(control_dt: float, dt: float) -> int:
+    """Physics steps per control period; control_dt must be a whole multiple of dt."""
+    if dt <= 0 or control_dt <= 0:
+        raise ValueError(f"sim.dt and sim.control_dt must be > 0 s, got {dt}, {control_dt}")
+    n = round(control_dt / dt)
+    if n < 1 or abs(n * dt - control_dt) > 1e-9 * control_dt:
+        raise ValueError(f"sim.control_dt={control_dt} must be a whole multiple of sim.dt={dt}")
+    return n
+
+
+class SingleTrackBackend(SimBackend):
+    """Defaults in conf/sim/single_track.yaml; `track`, `vehicle`, `lidar` come from the env."""
+
+    def __init__(
+        self,
+        track,
+        vehicle: VehicleParams,
+        lidar: LidarSensor,
+        *,
+        dt: float,
+        control_dt: float,
+        kinematic_below: float,
+        steer_delay_steps: int,
+        steering: Mapping,
+        speed_gain: Mapping,
+        lidar_height: float,
+        lidar_near_range: float | None,
+        walls: WallSpec | Mapping,
+        footprint: Mapping,
+    ) -> None:
+        self.vehicle = vehicle
+        self.dt = float(dt)
+        self.control_dt = float(control_dt)
+        self._substeps = physics_steps(self.control_dt, self.dt)
+        self.model = SingleTrackModel(vehicle, kinematic_below)
+        if self.model.rk4_amplification(self.dt) > 1.0:
+            raise ValueError(
+                f"sim.dt={self.dt} s is too long for RK4 on this car's lateral dynamics at "
+                f"sim.kinematic_below={kinematic_below} m/s (they would blow up): shorten dt "
+                "or raise kinematic_below"
+            )
+        self.steer_control = SteeringController(
+            vehicle.sv_min,
+            vehicle.sv_max,
+            self.dt,
+            mode=str(steering["controller"]),
+            tolerance=float(steering["tolerance"]),
+        )
+        self.speed_control = SpeedController(
+            vehicle.a_max,
+            vehicle.v_min,
+            vehicle.v_max,
+            forward=float(speed_gain["forward"]),
+            reverse=float(speed_gain["reverse"]),
+        )
+        self.delay = SteeringDelay(int(steer_delay_steps))
+        spec = walls if isinstance(walls, WallSpec) else WallSpec(**walls)
+        body = Footprint(vehicle.length, vehicle.width, float(footprint["center_offset"]))
+        self.scene = WallScene([track.left_wall, track.right_wall], spec, body)
+        self.rays = RayCaster(
+            self.scene.rays.model,
+            self.scene.rays.data,
+            lidar,
+            float(lidar_height),
+            lidar_near_range,
+        )
+        self._lr = vehicle.lr
+        self._s = (0.0,) * 7
+        self._collision = False
+        self.reset(track.pose_at(0.0))
+
+    # -- SimBackend ----------------------------------------------------------------------------
+    def reset(self, pose: np.ndarray, speed: float = 0.0) -> CarState:
+        x, y, yaw = (float(v) for v in np.asarray(pose, dtype=np.float64).reshape(3))
+        yaw = (yaw + math.pi) % TWO_PI - math.pi
+        lr = self._lr
+        self._s = (x + lr * math.cos(yaw), y + lr * math.sin(yaw), 0.0, float(speed), yaw, 0.0, 0.0)
+        self.delay.reset()
+        self._collision = self.scene.footprint_collides(np.array([x, y, yaw]))
+        return self.state
+
+    def step(self, steer: float, speed: float) -> CarState:
+        steer, speed = float(steer), float(speed)
+        rk4, dt, lr = self.model.rk4, self.dt, self._lr
+        s = self._s
+        self._collision = False
+        for _ in range(self._substeps):
+            target = self.delay(steer)
+            sv = self.steer_control(target, s[2])
+            a = self.speed_control(speed, s[3])
+            s = rk4(s, sv, a, dt)
+            yaw = s[4]
+            pose = (s[0] - lr * math.cos(yaw), s[1] - lr * math.sin(yaw), yaw)
+            if self.scene.footprint_collides(pose):
+                beta, _ = self.model.kinematic_slip_and_yaw_rate(s[2], 0.0)
+                s = (s[0], s[1], s[2], 0.0, yaw, 0.0, beta)
+                self._collision = True
+                break
+        # Keep the yaw bounded without moving the pose (f1tenth_gym wraps it too).
+        self._s = s[:4] + ((s[4] + math.pi) % TWO_PI - math.pi,) + s[5:]
+        return self.state
+
+    def scan(self) -> np.ndarray:
+        return self.rays.cast(self.pose)
+
+    @property
+    def pose(self) -> np.ndarray:
+        """base_link [x, y, yaw]: the rear-axle centre, lr behind the CoG."""
+        x, y, _, _, yaw, _, _ = self._s
+        return np.array([x - self._lr * math.cos(yaw), y - self._lr * math.sin(yaw), yaw])
+
+    @property
+    def state(self) -> CarState:
+        x, y, delta, v, yaw, r, beta = self._s
+        lr = self._lr
+        return CarState(
+            x=x - lr * math.cos(yaw),
+            y=y - lr * math.sin(yaw),
+            yaw=yaw,
+            speed=v * math.cos(beta),
+            steer=delta,
+            yaw_rate=r,
+        )
+
+    @property
+    def collision(self) -> bool:
+        return self._collision
+
+    @property
+    def cog_state(self) -> tuple[float, ...]:
+        """The model's own state (x, y, delta, v, psi, r, beta) at the CoG (see dynamics.py)."""
+        return self._s
