@@ -2,6 +2,7 @@
 name: ftg
 field_of_view: 3.3       # only beams within +-1.65 rad of the heading are candidates
 bubble_radius: 0.45      # m kept clear around the closest obstacle (car half-width + margin)
+disparity_threshold: 0.5 # m: neighbouring beams differing by more are an obstacle edge
 gap_threshold: 1.5       # m: a beam farther than this is free
 aim_window: 1.0          # m: aim at the mean angle of beams within this of the deepest one
 steer_gain: 1.2          # steering = gain x target angle (then clipped to the limit)

@@ -1,10 +1,12 @@
 """Follow-the-gap: the classic F1TENTH reactive driver, as a baseline `Policy`.
 
-Per scan: keep the forward field of view, inflate the closest obstacle into a "bubble" of beams
-set to zero (so the car keeps its half-width off the wall), find the widest run of beams that are
-farther than `gap_threshold`, and steer toward the deepest point of that gap (averaged over the
-beams within `aim_window` metres of the deepest, which keeps the aim away from a single far
-spike). Speed falls with the steering angle and with the free distance straight ahead.
+Per scan: keep the forward field of view; widen every obstacle edge ("disparity": neighbouring
+beams that differ by more than `disparity_threshold`) by `bubble_radius` on its far side, so a
+ray that grazes a wall's end no longer looks free (the disparity-extender refinement, without
+which the car cuts corners into the inner wall); zero a bubble of the same radius around the
+closest point; find the widest run of beams farther than `gap_threshold`, and steer toward the
+deepest point of that gap (averaged over the beams within `aim_window` metres of the deepest).
+Speed falls with the steering angle and with the free distance straight ahead.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ class FollowTheGap(Policy):
         actions: ActionScaler,
         field_of_view: float,
         bubble_radius: float,
+        disparity_threshold: float,
         gap_threshold: float,
         aim_window: float,
         steer_gain: float,
@@ -40,6 +43,7 @@ class FollowTheGap(Policy):
         self.actions = actions
         self.forward = np.abs(self.angles) <= 0.5 * field_of_view
         self.bubble_radius = bubble_radius
+        self.disparity_threshold = disparity_threshold
         self.gap_threshold = gap_threshold
         self.aim_window = aim_window
         self.steer_gain = steer_gain
@@ -51,7 +55,7 @@ class FollowTheGap(Policy):
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         ranges = np.asarray(obs["lidar"], dtype=np.float64) * self.max_range
-        free = np.where(self.forward, ranges, 0.0)
+        free = np.where(self.forward, self._extend_disparities(ranges), 0.0)
 
         # Bubble: zero every beam whose hit point lies within bubble_radius of the closest one.
         idx = np.flatnonzero(self.forward)
@@ -74,6 +78,19 @@ class FollowTheGap(Policy):
         brake = min(1.0, ahead / self.brake_distance)
         speed = self.speed_min + (self.speed_max - self.speed_min) * max(0.0, corner) * brake
         return self.actions.to_action(steer, speed)
+
+    def _extend_disparities(self, ranges: np.ndarray) -> np.ndarray:
+        out = ranges.copy()
+        jumps = np.flatnonzero(np.abs(np.diff(ranges)) > self.disparity_threshold)
+        for i in jumps:
+            near = min(ranges[i], ranges[i + 1])
+            n = int(np.ceil(np.arctan2(self.bubble_radius, near) / abs(self.increment)))
+            if ranges[i + 1] > ranges[i]:  # far side is to the left (higher indices)
+                out[i + 1 : i + 1 + n] = np.minimum(out[i + 1 : i + 1 + n], near)
+            else:
+                lo = max(0, i + 1 - n)
+                out[lo : i + 1] = np.minimum(out[lo : i + 1], near)
+        return out
 
 
 def _widest_run(mask: np.ndarray) -> tuple[int, int]:

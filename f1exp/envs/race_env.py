@@ -120,7 +120,9 @@ class RaceEnv(gym.Env):
         self._last_scan = scan
         self.trajectory.append(state.pose[:2].copy())
 
-        s, lateral, heading = self.track.project(state.pose[:2])
+        # The last step's s as hint: a local search, and the car stays on its own stretch of road
+        # where two stretches come close.
+        s, lateral, heading = self.track.project(state.pose[:2], hint=self.laps.s)
         delta = self.laps.update(float(s), self.t)
         collision = bool(self.sim.collision)
         ctx = StepContext(
@@ -167,8 +169,8 @@ class RaceEnv(gym.Env):
     # -- helpers -------------------------------------------------------------------------------
 
     def _half_width(self, s: float, lateral: float) -> float:
-        i = int(np.searchsorted(self.track.s, s, side="right") - 1) % len(self.track.s)
-        return float(self.track.w_left[i] if lateral >= 0 else self.track.w_right[i])
+        left, right = self.track.lateral_limits(s)
+        return float(left if lateral >= 0 else right)
 
     def _observe(self, state: CarState, scan: np.ndarray) -> dict[str, np.ndarray]:
         return build_observation(
