@@ -1,0 +1,48 @@
+"""Every conf/track/*.yaml instantiates through Hydra, and names every number its factory takes."""
+
+from __future__ import annotations
+
+import inspect
+from pathlib import Path
+
+import pytest
+from hydra.utils import get_method, instantiate
+from omegaconf import OmegaConf
+
+from f1exp.tracks import Track
+
+CONF_TRACK = Path(__file__).resolve().parents[2] / "conf" / "track"
+OPTIONS = sorted(p.stem for p in CONF_TRACK.glob("*.yaml"))
+
+
+def test_the_three_options_exist():
+    assert OPTIONS == ["csv", "oval", "random"]
+
+
+@pytest.mark.parametrize("option", OPTIONS)
+def test_yaml_keys_are_the_factory_parameters(option):
+    cfg = OmegaConf.load(CONF_TRACK / f"{option}.yaml")
+    factory = get_method(cfg._target_)
+    params = inspect.signature(factory).parameters
+    keys = set(cfg) - {"_target_"}
+    assert keys == set(params), f"{option}.yaml keys differ from {cfg._target_}'s parameters"
+
+
+@pytest.mark.parametrize("option", OPTIONS)
+def test_instantiates_with_hydra(option, request):
+    cfg = OmegaConf.load(CONF_TRACK / f"{option}.yaml")
+    if option == "csv":
+        circuits = request.getfixturevalue("circuits_dir")
+        cfg.path = str(circuits / "Spielberg_centerline.csv")
+    track = instantiate(cfg)
+    assert isinstance(track, Track)
+    assert track.length > 0 and len(track.left_wall) > 3 and len(track.right_wall) > 3
+
+
+def test_csv_and_random_keys():
+    csv = OmegaConf.load(CONF_TRACK / "csv.yaml")
+    assert OmegaConf.is_missing(csv, "path") and csv.scale == 1.0
+    random = OmegaConf.load(CONF_TRACK / "random.yaml")
+    assert isinstance(random.seed, int) and random.new_each_episode is False
+    # The default training track: about 60-100 m of 2.2 m wide road.
+    assert 60 <= random.length <= 100 and random.width == 2.2
