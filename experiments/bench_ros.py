@@ -5,7 +5,7 @@ a noisy corridor) at --hz, and times each one until the /drive command that answ
 copies the scan's stamp into the command's header). Both times are taken in this process, so
 the figure includes serialisation, DDS delivery both ways, preprocessing and the policy.
 agent=dreamer uses an untrained agent of the configured size (same compute as a trained one),
-saved as a temporary checkpoint.
+saved as a temporary checkpoint; "echo" is a node that answers at once (the transport's floor).
 
     uv run python experiments/bench_ros.py [--scans 1000] [--hz 40] [--agents ftg dreamer]
 """
@@ -31,6 +31,19 @@ LOOPBACK_URI = (
     "</Interfaces></General></Domain></CycloneDDS>"
 )
 WARMUP = 50  # scans not counted (first-call allocations, discovery settling)
+# The transport's floor: a node that answers each scan at once with an empty command.
+ECHO_NODE = """
+import os
+from f1exp.ros.dds_transport import DdsTransport
+from f1exp.ros.settings import QosProfile
+from f1exp.ros.transport import StopOnSignal, spin
+t = DdsTransport(int(os.environ["ROS_DOMAIN_ID"]))
+m = t.msgs
+pub = t.publisher("/drive", m.AckermannDriveStamped, QosProfile("reliable", 10, "volatile"))
+answer = lambda s: pub(m.AckermannDriveStamped(header=s.header))
+t.subscribe("/scan", m.LaserScan, answer, QosProfile("best_effort", 1, "volatile"))
+spin(t, 0.01, lambda: None, StopOnSignal())
+"""
 STARTUP_S = 120.0
 
 
@@ -61,7 +74,9 @@ def measure(
 
     cmd = [sys.executable, "-m", "f1exp.ros.drive", f"agent={agent}", "ros.transport=dds"]
     cmd += [f"hydra.run.dir={folder / agent}", *overrides]
-    if agent == "dreamer":
+    if agent == "echo":
+        cmd = [sys.executable, "-c", ECHO_NODE]
+    elif agent == "dreamer":
         cmd.append(f"checkpoint={dreamer_checkpoint(folder, overrides)}")
     proc = subprocess.Popen(cmd, env=os.environ, stdout=subprocess.DEVNULL)
     t = DdsTransport(int(os.environ["ROS_DOMAIN_ID"]))
@@ -133,7 +148,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scans", type=int, default=1000)
     parser.add_argument("--hz", type=float, default=40.0, help="scan rate (Hokuyo UST-10LX: 40)")
-    parser.add_argument("--agents", nargs="+", default=["ftg", "dreamer"])
+    parser.add_argument(
+        "--agents", nargs="+", default=["echo", "ftg", "dreamer"], help="echo: DDS alone"
+    )
     parser.add_argument("overrides", nargs="*", help="config overrides, e.g. model=size1m")
     args = parser.parse_args()
     os.environ.setdefault("CYCLONEDDS_URI", LOOPBACK_URI)
@@ -148,12 +165,16 @@ def main() -> None:
             print(f"agent=dreamer skipped: f1exp.dreamer does not import ({e})")
             agents.remove("dreamer")
     rows = []
+    load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         for agent in agents:
             values, lost = measure(agent, args.scans, args.hz, overrides, Path(tmp))
             p50, p99 = np.percentile(values, [50, 99]) * 1e3
             rows.append((agent, len(values), lost, p50, p99, values.max() * 1e3))
-    print(f"\nscan -> /drive latency over DDS loopback, {args.hz:g} Hz, {os.cpu_count()} CPUs")
+    print(
+        f"\nscan -> /drive latency over DDS loopback, {args.hz:g} Hz, {os.cpu_count()} CPUs, "
+        f"load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after"
+    )
     print(f"{'agent':<8} {'scans':>6} {'lost':>5} {'p50 ms':>8} {'p99 ms':>8} {'max ms':>8}")
     for agent, n, lost, p50, p99, worst in rows:
         print(f"{agent:<8} {n:>6} {lost:>5} {p50:>8.2f} {p99:>8.2f} {worst:>8.2f}")

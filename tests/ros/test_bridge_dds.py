@@ -11,6 +11,11 @@ import numpy as np
 import pytest
 
 SIM = ["track=oval", "sim=single_track"]
+# FTG with its default 3.3 rad field of view cuts the oval's corners into the inner wall, in the
+# env itself as well (same place for the same seed). Looking 2.5 rad wide, it laps the oval in
+# the env for every seed tried (1.26 laps in 25 s); this test is about the ROS path, which
+# test_bridge_logic shows to drive exactly like the env.
+FTG = ["agent=ftg", "agent.field_of_view=2.5"]
 RATE = 2.0  # sim seconds per wall second: 25 s of driving in 12.5 s
 DRIVE_S = 25.0
 STARTUP_S = 60.0  # imports, scene build and DDS discovery on a busy 2-core machine
@@ -32,7 +37,7 @@ def stop(proc) -> str:
 
 
 def test_driver_node_laps_the_oval_on_the_bridge(dds_env, dds_peer, tmp_path):
-    driver = launch("f1exp.ros.drive", dds_env, "agent=ftg", f"hydra.run.dir={tmp_path / 'drive'}")
+    driver = launch("f1exp.ros.drive", dds_env, *FTG, f"hydra.run.dir={tmp_path / 'drive'}")
     bridge = None
     try:
         # The node is up once it publishes its stop commands (no scan yet).
@@ -52,7 +57,7 @@ def test_driver_node_laps_the_oval_on_the_bridge(dds_env, dds_peer, tmp_path):
         if bridge is not None:
             stop(bridge)
     summary = json.loads((tmp_path / "bridge" / "bridge.json").read_text())
-    # The oval is 2 x 20 m + 2 pi x 5 m = 71.4 m: a lap in 25 s needs only 2.9 m/s on average.
+    # The oval is 2 x 20 m + 2 pi x 5 m = 71.4 m: a lap in 25 s needs 2.9 m/s on average.
     assert summary["time"] == pytest.approx(DRIVE_S, abs=0.05)
     assert summary["collisions"] == 0
     assert summary["laps"] >= 1 and summary["progress"] > 1.0
