@@ -11,11 +11,7 @@ import numpy as np
 import pytest
 
 SIM = ["track=oval", "sim=single_track"]
-# FTG with its default 3.3 rad field of view cuts the oval's corners into the inner wall, in the
-# env itself as well (same place for the same seed). Looking 2.5 rad wide, it laps the oval in
-# the env for every seed tried (1.26 laps in 25 s); this test is about the ROS path, which
-# test_bridge_logic shows to drive exactly like the env.
-FTG = ["agent=ftg", "agent.field_of_view=2.5"]
+FTG = ["agent=ftg"]  # laps the oval in the env: 1.22-1.23 laps in 25 s over 8 seeds
 RATE = 2.0  # sim seconds per wall second: 25 s of driving in 12.5 s
 DRIVE_S = 25.0
 STARTUP_S = 60.0  # imports, scene build and DDS discovery on a busy 2-core machine
