@@ -1,11 +1,13 @@
 """sim=single_track: the CommonRoad single-track model on the MuJoCo backend's walls.
 
 One geometry, two dynamics: walls, LiDAR and contacts come from the shared scene
-(f1exp.sim.scene.WallScene: the same wall geoms the MuJoCo backend builds, one mj_multiRay per
-scan through f1exp.sim.raycast.RayCaster, a footprint box for contacts); only the car's motion
-differs. Per control period (`control_dt`) the held targets pass f1tenth_gym's steering delay
-and controllers (f1exp.sim.controllers) at every physics step of `dt`, and the ST model
-(f1exp.sim.dynamics) advances one RK4 step.
+(f1exp.sim.scene.WallScene: the same wall geoms the MuJoCo backend builds, mj_multiRay scans
+through f1exp.sim.raycast.RayCaster, a footprint box for contacts); only the car's motion
+differs. `lidar_caster=planar` casts the same road-side wall faces in 2-D instead
+(f1exp.sim.planar_rays: the same ranges to float32 precision, 2-3x faster). Per control period
+(`control_dt`) the held targets pass f1tenth_gym's steering delay and controllers
+(f1exp.sim.controllers) at every physics step of `dt`, and the ST model (f1exp.sim.dynamics)
+advances one RK4 step.
 
 Pose contract: the model's state is at the centre of gravity (CommonRoad's reference point),
 reported as base_link = rear-axle centre, lr behind it along the heading. (f1tenth_gym reports
@@ -28,6 +30,7 @@ from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState, SimBackend
 from f1exp.sim.controllers import SpeedController, SteeringController, SteeringDelay
 from f1exp.sim.dynamics import SingleTrackModel
+from f1exp.sim.planar_rays import PlanarRayCaster
 from f1exp.sim.raycast import RayCaster
 from f1exp.sim.scene import Footprint, WallScene, WallSpec
 from f1exp.sim.vehicle import VehicleParams
@@ -62,6 +65,7 @@ class SingleTrackBackend(SimBackend):
         speed_gain: Mapping,
         lidar_height: float,
         lidar_near_range: float | None,
+        lidar_caster: str,
         walls: WallSpec | Mapping,
         footprint: Mapping,
     ) -> None:
@@ -94,13 +98,19 @@ class SingleTrackBackend(SimBackend):
         spec = walls if isinstance(walls, WallSpec) else WallSpec(**walls)
         body = Footprint(vehicle.length, vehicle.width, float(footprint["center_offset"]))
         self.scene = WallScene([track.left_wall, track.right_wall], spec, body)
-        self.rays = RayCaster(
-            self.scene.rays.model,
-            self.scene.rays.data,
-            lidar,
-            float(lidar_height),
-            lidar_near_range,
-        )
+        if lidar_caster == "mujoco":
+            self.rays = RayCaster(
+                self.scene.rays.model,
+                self.scene.rays.data,
+                lidar,
+                float(lidar_height),
+                lidar_near_range,
+            )
+        elif lidar_caster == "planar":
+            walls_xy = [track.left_wall, track.right_wall]
+            self.rays = PlanarRayCaster(walls_xy, lidar)
+        else:
+            raise ValueError(f"sim.lidar_caster must be 'mujoco' or 'planar', got {lidar_caster!r}")
         self._lr = vehicle.lr
         self._s = (0.0,) * 7
         self._collision = False

@@ -2,7 +2,9 @@
 
 LiDAR: the same pose on the same track gives the same scan (noise off) within 1 cm per beam.
 Both backends cast against the same ray scene from the same sensor point: measured max error
-over 20 random poses 8e-13 m on the oval, 2e-13 m on Spielberg.
+over 20 random poses 8e-13 m on the oval, 2e-13 m on Spielberg. The single-track backend's
+planar caster (sim.lidar_caster=planar) against sim=mujoco's mj_multiRay: 3e-5 m and 9e-5 m
+(MuJoCo stores mesh vertices in float32).
 
 Trajectories: the same open-loop slalom, steering SLALOM_AMPLITUDE * cos(2 pi t / SLALOM_PERIOD)
 at a constant target speed, started at that speed, for 5 s on a 10 m wide straight, differs
@@ -20,6 +22,7 @@ apart, not a claim that they agree.
 import math
 
 import numpy as np
+import pytest
 
 import f1exp
 
@@ -45,10 +48,12 @@ def poses_along(track, count, rng):
     return poses
 
 
-def scan_error(*track_overrides):
+def scan_error(*track_overrides, caster):
     envs = [
-        f1exp.make_env(f"sim={sim}", *track_overrides, *NO_NOISE)
-        for sim in ("mujoco", "single_track")
+        f1exp.make_env("sim=mujoco", *track_overrides, *NO_NOISE),
+        f1exp.make_env(
+            "sim=single_track", f"sim.lidar_caster={caster}", *track_overrides, *NO_NOISE
+        ),
     ]
     poses = poses_along(envs[0].track, 20, np.random.default_rng(0))
     a, b = (scans(e, poses) for e in envs)
@@ -57,13 +62,15 @@ def scan_error(*track_overrides):
     return np.abs(a - b).max()
 
 
-def test_same_pose_same_scan_on_the_oval():
-    assert scan_error("track=oval") <= 0.01
+@pytest.mark.parametrize("caster", ["mujoco", "planar"])
+def test_same_pose_same_scan_on_the_oval(caster):
+    assert scan_error("track=oval", caster=caster) <= 0.01
 
 
-def test_same_pose_same_scan_on_a_real_circuit(real_tracks):
+@pytest.mark.parametrize("caster", ["mujoco", "planar"])
+def test_same_pose_same_scan_on_a_real_circuit(real_tracks, caster):
     path = real_tracks / "Spielberg_centerline.csv"
-    assert scan_error("track=csv", f"track.path={path}", "track.scale=1.0") <= 0.01
+    assert scan_error("track=csv", f"track.path={path}", caster=caster) <= 0.01
 
 
 def slalom(sim, speed):

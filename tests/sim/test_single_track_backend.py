@@ -50,14 +50,21 @@ def test_reset_places_base_link_exactly_and_driving_straight_follows_the_heading
     assert math.atan2(moved[1], moved[0]) == pytest.approx(pose[2], abs=1e-9)
 
 
-def test_scan_starts_at_the_sensor_ahead_of_base_link():
-    sim = backend(STRAIGHT)
+@pytest.mark.parametrize("caster", ["mujoco", "planar"])
+def test_scan_starts_at_the_sensor_ahead_of_base_link(caster):
+    sim = backend(STRAIGHT, lidar_caster=caster)
     sim.reset(np.array([0.1, -5.0, 0.0]))  # on the bottom straight's centerline, heading +x
     right, _, left = sim.scan()
     # MuJoCo keeps mesh vertices in float32: a few micrometres at 20 m from the origin
     assert (right, left) == pytest.approx((1.1, 1.1), abs=1e-5)
     sim.reset(np.array([0.1, -5.0, math.pi / 2]))  # facing the left wall 1.1 m away
     assert sim.scan()[1] == pytest.approx(1.1 - LIDAR.offset, abs=1e-5)
+
+
+def test_planar_beams_through_a_wall_vertex_hit_it():
+    sim = backend(STRAIGHT, lidar_caster="planar")
+    sim.reset(np.array([0.0, -5.0, math.pi / 2]))  # x = 0 is a vertex of the left wall
+    assert sim.scan()[1] == pytest.approx(1.1 - LIDAR.offset, abs=1e-12)
 
 
 def test_low_speed_turning_radius_is_kinematic():
