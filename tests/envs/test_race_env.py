@@ -59,7 +59,8 @@ def test_actions_are_denormalised_in_step(env):
     finally:
         env.sim.step = real_step
     s_max, lo, hi = env.actions.steer_max, env.actions.v_min, env.actions.v_max
-    assert sent == pytest.approx([(s_max, lo), (-0.5 * s_max, hi), (0.0, 0.5 * (lo + hi))])
+    expected = [(s_max, lo), (-0.5 * s_max, hi), (0.0, 0.5 * (lo + hi))]
+    np.testing.assert_allclose(np.array(sent), np.array(expected), atol=1e-12)
 
 
 def test_reward_equals_terms_computed_by_hand(env):
