@@ -1,0 +1,220 @@
+"""Simulation backends without the env: control steps/s with a scan every step, LiDAR scan time,
+physics step time, and the cost of each wall representation for rays.
+
+    uv run python experiments/bench_sim.py [--backends mujoco single_track] [--steps 2000]
+        [--tracks oval spielberg] [--ray-geoms mesh box] [--env]
+
+Backends come from conf/sim/<name>.yaml, the car from conf/vehicle/f1tenth.yaml, the LiDAR
+from conf/env/default.yaml (1080 beams, noise off: the backends return exact ranges). Each run
+drives a pure-pursuit controller along the centerline (computed outside the timed calls) and
+counts reset + step + scan per control step; a crash resets at the start, inside the timing.
+Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also
+times f1exp.make_env's full RaceEnv on the oval with smoothed random actions. Rates are given per
+CPU second of this process (steps/s per core: what one core delivers, unaffected by other
+processes waiting for the same cores) and per wall-clock second; the load average is printed.
+Not a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import statistics
+import time
+
+import mujoco
+import numpy as np
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+
+from f1exp.config import CONF_DIR, REPO_ROOT
+from f1exp.envs.factory import build_lidar
+from f1exp.sensors.lidar import LidarSensor
+from f1exp.sim.raycast import RayCaster
+from f1exp.sim.scene import RayScene
+
+SPIELBERG = (
+    REPO_ROOT.parent / "shared" / "tracks" / "f1tenth_racetracks" / "Spielberg_centerline.csv"
+)
+SCAN_REPEATS = 7  # timing runs per scan measurement (median reported)
+SCAN_POSES = 40  # poses along the centerline per run
+
+
+class Clock:
+    """Accumulates CPU time (this process) and wall time over timed sections."""
+
+    def __init__(self) -> None:
+        self.cpu = self.wall = 0.0
+
+    def __enter__(self) -> Clock:
+        self._c, self._w = time.process_time(), time.perf_counter()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.cpu += time.process_time() - self._c
+        self.wall += time.perf_counter() - self._w
+
+
+def machine() -> str:
+    model = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            model = next(
+                line.split(":", 1)[1].strip() for line in f if line.startswith("model name")
+            )
+    except (OSError, StopIteration):
+        pass
+    load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
+    return f"{model}, {os.cpu_count()} cores, load average {load}; mujoco {mujoco.__version__}"
+
+
+def tracks(names: list[str]) -> dict:
+    out = {}
+    for name in names:
+        if name == "oval":
+            out[name] = instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"))
+        elif name == "spielberg":
+            if not SPIELBERG.is_file():
+                print(f"note: Spielberg skipped, {SPIELBERG} is absent (GPL data, not in the repo)")
+                continue
+            cfg = OmegaConf.load(CONF_DIR / "track" / "csv.yaml")
+            cfg.path = str(SPIELBERG)
+            out[name] = instantiate(cfg)
+        else:
+            raise SystemExit(f"--tracks: unknown track {name!r} (oval, spielberg)")
+    return out
+
+
+def pursuit(track, pose, s_hint, lookahead: float, wheelbase: float) -> tuple[float, float]:
+    """Pure pursuit of the centerline point `lookahead` metres ahead: (steer, s)."""
+    s, _, _ = track.project(pose[:2], hint=s_hint)
+    tx, ty, _ = track.pose_at((float(s) + lookahead) % track.length)
+    alpha = math.atan2(ty - pose[1], tx - pose[0]) - pose[2]
+    return math.atan2(2.0 * wheelbase * math.sin(alpha), lookahead), float(s)
+
+
+def median_ms(call, poses) -> float:
+    """Median over SCAN_REPEATS runs of the CPU time per call, ms."""
+    runs = []
+    for _ in range(SCAN_REPEATS):
+        t = time.process_time()
+        for p in poses:
+            call(p)
+        runs.append((time.process_time() - t) / len(poses))
+    return 1e3 * statistics.median(runs)
+
+
+def centerline_poses(track, count: int) -> np.ndarray:
+    return np.array([track.pose_at(s) for s in np.linspace(0, track.length, count, endpoint=False)])
+
+
+def bench_backend(name: str, track, vehicle, lidar: LidarSensor, args) -> dict:
+    cfg = OmegaConf.load(CONF_DIR / "sim" / f"{name}.yaml")
+    sim = instantiate(cfg)(track=track, vehicle=vehicle, lidar=lidar)
+    physics_dt = float(cfg.get("timestep", cfg.get("dt")))
+    substeps = round(sim.control_dt / physics_dt)
+    total, physics, resets = Clock(), Clock(), 0
+    with total:
+        state = sim.reset(track.pose_at(0.0))
+    s = 0.0
+    for _ in range(args.steps):
+        steer, s = pursuit(track, state.pose, s, args.lookahead, vehicle.wheelbase)
+        with total:
+            with physics:
+                state = sim.step(steer, args.speed)
+            sim.scan()
+            if sim.collision:
+                state, s, resets = sim.reset(track.pose_at(0.0)), 0.0, resets + 1
+    poses = centerline_poses(track, SCAN_POSES)
+    scan_ms = median_ms(lambda p: (sim.reset(p), sim.scan()), poses) - median_ms(sim.reset, poses)
+    sim.close()
+    return {
+        "cpu steps/s": args.steps / total.cpu,
+        "wall steps/s": args.steps / total.wall,
+        "scan ms": scan_ms,
+        "physics step us": 1e6 * physics.cpu / (args.steps * substeps),
+        "substeps": substeps,
+        "resets": resets,
+    }
+
+
+def bench_rays(track, lidar: LidarSensor, args) -> list[tuple]:
+    cfg = OmegaConf.load(CONF_DIR / "sim" / "mujoco.yaml")
+    rows = []
+    poses = centerline_poses(track, SCAN_POSES)
+    for geoms in args.ray_geoms:
+        spec = instantiate(cfg.walls, ray_geoms=geoms)
+        t = time.perf_counter()
+        scene = RayScene([track.left_wall, track.right_wall], spec)
+        build = time.perf_counter() - t
+        for near in (None, cfg.lidar_near_range):
+            caster = RayCaster(scene.model, scene.data, lidar, cfg.lidar_height, near)
+            rows.append((geoms, scene.model.ngeom, near, median_ms(caster.cast, poses), build))
+    return rows
+
+
+def bench_env(name: str, args) -> tuple[float, float]:
+    import f1exp
+
+    env = f1exp.make_env(f"sim={name}", "track=oval")
+    rng = np.random.default_rng(0)
+    env.reset(seed=0)
+    action = np.zeros(2, np.float32)
+    clock = Clock()
+    for _ in range(args.steps):
+        action = 0.8 * action + 0.2 * rng.uniform(-1, 1, 2).astype(np.float32)
+        with clock:
+            _, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                env.reset()
+    env.close()
+    return args.steps / clock.cpu, args.steps / clock.wall
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--backends", nargs="+", default=["mujoco"], help="conf/sim/<name>.yaml")
+    parser.add_argument("--tracks", nargs="+", default=["oval", "spielberg"])
+    parser.add_argument("--steps", type=int, default=2000, help="control steps per run")
+    parser.add_argument("--speed", type=float, default=3.0, help="m/s, pure-pursuit target")
+    parser.add_argument("--lookahead", type=float, default=1.0, help="m, pure pursuit")
+    parser.add_argument("--ray-geoms", nargs="*", default=["mesh", "box"])
+    parser.add_argument("--env", action="store_true", help="also time f1exp.make_env on the oval")
+    args = parser.parse_args()
+
+    env_cfg = OmegaConf.load(CONF_DIR / "env" / "default.yaml")
+    env_cfg.lidar.noise_std = 0.0
+    lidar = build_lidar(env_cfg)
+    vehicle = instantiate(OmegaConf.load(CONF_DIR / "vehicle" / "f1tenth.yaml"))
+    print(f"machine: {machine()}")
+    print(f"LiDAR: {lidar.beams} beams, fov {lidar.fov} rad, max range {lidar.max_range} m")
+    print("steps/s: control steps (step + scan) per CPU second / per wall second; scan and")
+    print("physics step: CPU time\n")
+    chosen = tracks(args.tracks)
+    head = ("track", "backend", "cpu st/s", "wall st/s", "scan ms", "phys us", "substeps", "resets")
+    print("{:10} {:13} {:>9} {:>9} {:>8} {:>8} {:>8} {:>6}".format(*head))
+    for tname, track in chosen.items():
+        for b in args.backends:
+            r = bench_backend(b, track, vehicle, lidar, args)
+            print(
+                f"{tname:10} {b:13} {r['cpu steps/s']:9.0f} {r['wall steps/s']:9.0f} "
+                f"{r['scan ms']:8.3f} {r['physics step us']:8.1f} {r['substeps']:8d} "
+                f"{r['resets']:6d}"
+            )
+    if args.ray_geoms:
+        head = ("track", "ray geoms", "ngeom", "near m", "scan ms", "build s")
+        print("\n{:10} {:9} {:>6} {:>6} {:>8} {:>8}".format(*head))
+        for tname, track in chosen.items():
+            for geoms, ngeom, near, ms, build in bench_rays(track, lidar, args):
+                print(f"{tname:10} {geoms:9} {ngeom:6d} {str(near):>6} {ms:8.3f} {build:8.2f}")
+    if args.env:
+        print("\n{:24} {:>9} {:>9}".format("env (oval)", "cpu st/s", "wall st/s"))
+        for b in args.backends:
+            cpu, wall = bench_env(b, args)
+            print(f"{'make_env sim=' + b:24} {cpu:9.0f} {wall:9.0f}")
+
+
+if __name__ == "__main__":
+    main()
