@@ -8,7 +8,8 @@ sim.lidar_caster=planar. Every run drives the same seeded, smoothed random actio
 trainer's prefill kind) in `workers` envs: 1 steps one env in this process, N > 1 steps N envs in
 N worker processes (f1exp.vector, shared memory). Resets after crashes count, as in training.
 Prints env steps/s of all envs together per wall second and, with one env, per CPU second of
-this process (what one core delivers, whatever else runs on the machine), and the load average.
+this process (what one core delivers, whatever else runs on the machine), the best of
+`--repeats` interleaved rounds (other processes only ever slow a run down), and the load average.
 Not a test; experiments/bench_sim.py times the backends without the env.
 """
 
@@ -57,20 +58,27 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=2000, help="env steps per run, all envs")
     parser.add_argument("--track", default="oval")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--repeats", type=int, default=3, help="rounds; the best one counts")
     parser.add_argument("overrides", nargs="*", help="more config overrides")
     args = parser.parse_args()
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
-    print(f"track={args.track}, {args.steps} env steps per run, load average {load}")
+    print(f"track={args.track}, {args.steps} env steps per run, best of {args.repeats}, "
+          f"load average {load}")  # fmt: skip
     print("| backend | workers | env steps/s (wall) | per CPU s (1 env) | resets |")
     print("|---|---|---|---|---|")
-    for backend in args.backends:
-        name, _, caster = backend.partition(":")
-        extra = [f"sim.lidar_caster={caster}"] if caster else []
-        for workers in args.workers:
+    runs = [(b, w) for b in args.backends for w in args.workers]
+    best = {run: (0.0, 0.0, 0) for run in runs}
+    for _ in range(args.repeats):
+        for backend, workers in runs:
+            name, _, caster = backend.partition(":")
+            extra = [f"sim.lidar_caster={caster}"] if caster else []
             overrides = [f"sim={name}", *extra, f"track={args.track}", *args.overrides]
             rate, cpu_rate, resets = bench(overrides, workers, args.steps, args.seed)
-            per_cpu = f"{cpu_rate:,.0f}" if workers == 1 else "-"
-            print(f"| {backend} | {workers} | {rate:,.0f} | {per_cpu} | {resets} |", flush=True)
+            old = best[(backend, workers)]
+            best[(backend, workers)] = (max(old[0], rate), max(old[1], cpu_rate), resets)
+    for (backend, workers), (rate, cpu_rate, resets) in best.items():
+        per_cpu = f"{cpu_rate:,.0f}" if workers == 1 else "-"
+        print(f"| {backend} | {workers} | {rate:,.0f} | {per_cpu} | {resets} |")
 
 
 if __name__ == "__main__":

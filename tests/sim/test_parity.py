@@ -8,13 +8,14 @@ planar caster (sim.lidar_caster=planar) against sim=mujoco's mj_multiRay: 3e-5 m
 
 Trajectories: the same open-loop slalom, steering SLALOM_AMPLITUDE * cos(2 pi t / SLALOM_PERIOD)
 at a constant target speed, started at that speed, for 5 s on a 10 m wide straight, differs
-because the physics differ. Measured (mujoco 4.0.1, default sim configs):
-    2 m/s: final position error 0.010 m, max lateral deviation 0.029 m
-    5 m/s: final position error 0.63 m, max lateral deviation 0.54 m
+because the physics differ. Measured (mujoco 4.0.1, default sim configs; sim=mujoco at 5 ms
+and at 2 ms physics steps within 1 cm and 2 cm of these):
+    2 m/s: final position error 0.008 m, max lateral deviation 0.025 m
+    5 m/s: final position error 0.64 m, max lateral deviation 0.56 m
 At 5 m/s (lateral acceleration up to ~7.6 m/s^2, 74 % of mu g) the ST model's tyres give it
 understeer (K = (1/C_Sf - 1/C_Sr) / (mu g) = 0.0028 rad per m/s^2) and a slip lag: its weave is
 1.43 m peak to peak against 1.82 m for the kinematic bicycle; MuJoCo's Coulomb sphere wheels
-stay close to kinematic (1.69 m; 0.14 m from the kinematic path against 0.68 m for ST).
+stay close to kinematic (1.72 m; 0.13 m from the kinematic path against 0.69 m for ST).
 TRAJECTORY_BOUND is those numbers with a margin: a guard on how far the two models may drift
 apart, not a claim that they agree.
 """
