@@ -2,16 +2,19 @@
 physics step time, and the cost of each wall representation for rays.
 
     uv run python experiments/bench_sim.py [--backends mujoco single_track] [--steps 2000]
-        [--tracks oval spielberg] [--ray-geoms mesh box] [--env]
+        [--tracks oval spielberg] [--ray-geoms mesh box] [--env [--workers 1 2]]
 
 Backends come from conf/sim/<name>.yaml, the car from conf/vehicle/f1tenth.yaml, the LiDAR
 from conf/env/default.yaml (1080 beams, noise off: the backends return exact ranges). Each run
 drives a pure-pursuit controller along the centerline (computed outside the timed calls) and
 counts reset + step + scan per control step; a crash resets at the start, inside the timing.
 Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also
-times f1exp.make_env's full RaceEnv on the oval with smoothed random actions. Rates are given per
-CPU second of this process (steps/s per core: what one core delivers, unaffected by other
-processes waiting for the same cores) and per wall-clock second; the load average is printed.
+times f1exp.make_env's full RaceEnv on the oval with smoothed random actions; with `--workers`
+N > 1, N such envs step together in N worker processes (f1exp.vector, as trainer.workers=process),
+timed per wall second for all envs together. A backend `single_track:planar` is sim=single_track
+with sim.lidar_caster=planar. Rates are given per CPU second of this process (steps/s per core:
+what one core delivers, unaffected by other processes waiting for the same cores) and per
+wall-clock second; the load average is printed.
 Not a test.
 """
 
@@ -110,8 +113,17 @@ def centerline_poses(track, count: int) -> np.ndarray:
     return np.array([track.pose_at(s) for s in np.linspace(0, track.length, count, endpoint=False)])
 
 
-def bench_backend(name: str, track, vehicle, lidar: LidarSensor, args) -> dict:
+def sim_config(backend: str):
+    """conf/sim/<name>.yaml for a backend `name` or `name:caster` (sim.lidar_caster=caster)."""
+    name, _, caster = backend.partition(":")
     cfg = OmegaConf.load(CONF_DIR / "sim" / f"{name}.yaml")
+    if caster:
+        cfg.lidar_caster = caster
+    return cfg, [f"sim={name}"] + ([f"sim.lidar_caster={caster}"] if caster else [])
+
+
+def bench_backend(name: str, track, vehicle, lidar: LidarSensor, args) -> dict:
+    cfg, _ = sim_config(name)
     sim = instantiate(cfg)(track=track, vehicle=vehicle, lidar=lidar)
     physics_dt = float(cfg.get("timestep", cfg.get("dt")))
     substeps = round(sim.control_dt / physics_dt)
@@ -155,10 +167,13 @@ def bench_rays(track, lidar: LidarSensor, args) -> list[tuple]:
     return rows
 
 
-def bench_env(name: str, args) -> tuple[float, float]:
+def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
     import f1exp
 
-    env = f1exp.make_env(f"sim={name}", "track=oval")
+    overrides = [*sim_config(name)[1], "track=oval"]
+    if workers > 1:
+        return None, bench_workers(overrides, args, workers)
+    env = f1exp.make_env(*overrides)
     rng = np.random.default_rng(0)
     env.reset(seed=0)
     action = np.zeros(2, np.float32)
@@ -173,6 +188,25 @@ def bench_env(name: str, args) -> tuple[float, float]:
     return args.steps / clock.cpu, args.steps / clock.wall
 
 
+def bench_workers(overrides: list[str], args, workers: int) -> float:
+    """Env steps per wall second of `workers` envs in worker processes (autoreset inside)."""
+    from f1exp.config import compose
+    from f1exp.vector import make_vector_env
+
+    envs = make_vector_env(compose(overrides), workers, "process")
+    rng = np.random.default_rng(0)
+    envs.reset(seed=0)
+    action = np.zeros((workers, 2), np.float32)
+    envs.step(action)  # the workers' first step pages in their code
+    clock = Clock()
+    for _ in range(args.steps // workers):
+        action = 0.8 * action + 0.2 * rng.uniform(-1, 1, action.shape).astype(np.float32)
+        with clock:
+            envs.step(action)
+    envs.close()
+    return workers * (args.steps // workers) / clock.wall
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--backends", nargs="+", default=["mujoco"], help="conf/sim/<name>.yaml")
@@ -182,6 +216,7 @@ def main() -> None:
     parser.add_argument("--lookahead", type=float, default=1.0, help="m, pure pursuit")
     parser.add_argument("--ray-geoms", nargs="*", default=["mesh", "box"])
     parser.add_argument("--env", action="store_true", help="also time f1exp.make_env on the oval")
+    parser.add_argument("--workers", nargs="+", type=int, default=[1], help="--env: env processes")
     args = parser.parse_args()
 
     env_cfg = OmegaConf.load(CONF_DIR / "env" / "default.yaml")
@@ -194,12 +229,12 @@ def main() -> None:
     print("physics step: CPU time\n")
     chosen = tracks(args.tracks)
     head = ("track", "backend", "cpu st/s", "wall st/s", "scan ms", "phys us", "substeps", "resets")
-    print("{:10} {:13} {:>9} {:>9} {:>8} {:>8} {:>8} {:>6}".format(*head))
+    print("{:10} {:19} {:>9} {:>9} {:>8} {:>8} {:>8} {:>6}".format(*head))
     for tname, track in chosen.items():
         for b in args.backends:
             r = bench_backend(b, track, vehicle, lidar, args)
             print(
-                f"{tname:10} {b:13} {r['cpu steps/s']:9.0f} {r['wall steps/s']:9.0f} "
+                f"{tname:10} {b:19} {r['cpu steps/s']:9.0f} {r['wall steps/s']:9.0f} "
                 f"{r['scan ms']:8.3f} {r['physics step us']:8.1f} {r['substeps']:8d} "
                 f"{r['resets']:6d}"
             )
@@ -210,10 +245,12 @@ def main() -> None:
             for geoms, ngeom, near, ms, build in bench_rays(track, lidar, args):
                 print(f"{tname:10} {geoms:9} {ngeom:6d} {str(near):>6} {ms:8.3f} {build:8.2f}")
     if args.env:
-        print("\n{:24} {:>9} {:>9}".format("env (oval)", "cpu st/s", "wall st/s"))
+        print("\n{:32} {:>7} {:>9} {:>9}".format("env (oval)", "workers", "cpu st/s", "wall st/s"))
         for b in args.backends:
-            cpu, wall = bench_env(b, args)
-            print(f"{'make_env sim=' + b:24} {cpu:9.0f} {wall:9.0f}")
+            for workers in args.workers:
+                cpu, wall = bench_env(b, args, workers)
+                cpu_text = "-" if cpu is None else f"{cpu:.0f}"  # workers' CPU: not this process
+                print(f"{'make_env sim=' + b:32} {workers:7d} {cpu_text:>9} {wall:9.0f}")
 
 
 if __name__ == "__main__":
