@@ -5,6 +5,7 @@ defaults:
 steps: 100000
 num_envs: 4
 workers: none            # none: envs in this process; process: one worker process per env
+worker_timeout: 60.0     # s a worker may take for one step or reset before it counts as hung
 torch_threads: auto      # auto = every core this process may use
 train_ratio: 256         # replayed steps per env step (updates per env step = ratio / (B x T))
 train_after: 2000        # replayed steps needed before the first update
