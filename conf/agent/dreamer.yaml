@@ -1,0 +1,56 @@
+# DreamerV3 (f1exp/dreamer). Defaults = danijar/dreamerv3 configs.yaml where it has the value.
+# Sizes are the `model` group (cpu | size1m | size12m), the observation encoder the `encoder` group.
+# The train ratio (replayed steps per env step) is trainer.train_ratio; f1exp.dreamer.Ratio turns
+# it into updates: train_ratio / (replay.batch x replay.length) per env step.
+name: dreamer
+replay:
+  capacity: 1000000     # stored env steps over all env streams (oldest dropped first)
+  batch: 16             # sequences per update
+  length: 64            # steps per sequence
+  lidar_key: lidar      # stored as uint16 of the normalised range in [0, 1] (2 bytes per beam)
+norm: rms               # rms | layer
+norm_eps: 1.0e-4
+act: silu
+rssm:
+  unimix: 0.01          # 1 % uniform mix of the latent categoricals
+  free_nats: 1.0        # free bits of the dyn and rep KL terms
+  imglayers: 2          # prior MLP layers
+  obslayers: 1          # posterior MLP layers
+  dynlayers: 1          # GRU input layers
+decoder: {layers: 3, outscale: 1.0}
+reward_head: {layers: 1, outscale: 0.0}
+continue_head: {layers: 1, outscale: 1.0}
+twohot: {bins: 255, limit: 20.0}   # bins = symexp(linspace(-limit, limit, bins))
+actor: {layers: 3, outscale: 0.01, minstd: 0.1, maxstd: 1.0}
+critic: {layers: 3, outscale: 0.0}
+loss_scales: {rec: 1.0, rew: 1.0, con: 1.0, dyn: 1.0, rep: 0.1, policy: 1.0, value: 1.0, repval: 0.3}
+imag_length: 15         # imagination horizon
+imag_last: 0            # imagine from the last K posterior steps of each sequence (0 = all T)
+horizon: 333            # discount gamma = 1 - 1 / horizon = 0.997
+contdisc: true          # fold gamma into the continue target (reference), else discount returns
+lam: 0.95               # lambda of the lambda-returns
+actent: 3.0e-4          # entropy bonus of the actor
+slowreg: 1.0            # critic regulariser towards the slow critic's prediction
+slowtar: false          # reference: returns bootstrap from the fast critic; true = slow critic
+slow_critic: {rate: 0.02, every: 1}
+retnorm: {rate: 0.01, limit: 1.0, perclo: 5.0, perchi: 95.0}
+reward_grad: true       # reward loss trains the representation
+repval_loss: true       # critic also regresses the lambda-returns of the replayed sequences
+repval_grad: true       # ... and that loss trains the representation
+opt:
+  lr: 4.0e-5
+  eps: 1.0e-20
+  beta1: 0.9            # momentum
+  beta2: 0.999          # RMS
+  warmup: 1000          # updates of linear learning-rate warm-up from 0
+  clip: agc             # agc (adaptive, per parameter) | global_norm | none
+  agc: 0.3              # AGC: update norm <= agc x max(agc_pmin, parameter norm)
+  agc_pmin: 1.0e-3
+  max_norm: 100.0       # global_norm clipping threshold
+compute_dtype: bfloat16 # matmul precision (reference: bfloat16 compute, float32 parameters) | float32
+compile: false          # torch.compile the RSSM loop bodies (see experiments/bench_train.py)
+cpu_memory:             # glibc malloc keeps freed memory (f1exp/dreamer/cpu_memory.py), CPU only
+  retain: true
+  mmap_threshold: 1073741824   # bytes: allocations below come from the heap
+  trim_threshold: 2147483648   # bytes of free heap kept instead of returned to the OS
+  top_pad: 268435456           # bytes the heap grows by at a time

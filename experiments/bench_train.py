@@ -1,0 +1,167 @@
+"""Benchmark of the DreamerV3 agent on CPU: full train_step rate, parameter counts and policy
+latency per model preset, on a synthetic batch with the env's observation shapes.
+
+    uv run python experiments/bench_train.py                   # cpu and size1m, 2 threads
+    uv run python experiments/bench_train.py --presets cpu size1m size12m --threads 1
+    uv run python experiments/bench_train.py --set deter=256 hidden=256 classes=16 units=256
+
+Timings are medians (and minima) over `--repeats` updates after `--warmup` updates; the minimum
+is the figure least disturbed by other processes on a shared machine. torch.set_num_threads is
+called before any other torch work, so the thread pools really have that size.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def parse_args() -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument(
+        "--presets",
+        nargs="*",
+        default=["cpu", "size1m"],
+        help="conf/model presets to run (size12m is slow on CPU: few repeats)",
+    )
+    p.add_argument(
+        "--set",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="extra model shape as overrides of conf/model/cpu.yaml (named 'custom')",
+    )
+    p.add_argument(
+        "--agent-set",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="overrides of conf/agent/dreamer.yaml, e.g. compute_dtype=float32",
+    )
+    p.add_argument("--threads", type=int, default=2, help="torch threads (default: 2 = both cores)")
+    p.add_argument("--warmup", type=int, default=2, help="updates before timing")
+    p.add_argument("--repeats", type=int, default=7, help="timed updates per preset")
+    p.add_argument("--slow-repeats", type=int, default=2, help="timed updates for size12m")
+    p.add_argument("--policy-steps", type=int, default=500, help="timed policy steps (batch 1)")
+    p.add_argument("--batch", type=int, default=16)
+    p.add_argument("--length", type=int, default=64)
+    p.add_argument("--beams", type=int, default=108, help="lidar observation size")
+    return p.parse_args()
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main() -> None:
+    args = parse_args()
+    import torch  # noqa: E402  (threads first, before torch builds its pools)
+
+    torch.set_num_threads(args.threads)
+    import gymnasium as gym
+    import numpy as np
+    from omegaconf import OmegaConf
+
+    sys.path.insert(0, str(REPO))
+    from f1exp.dreamer import build_agent
+
+    obs_space = gym.spaces.Dict(
+        {
+            "lidar": gym.spaces.Box(0.0, 1.0, (args.beams,), np.float32),
+            "speed": gym.spaces.Box(-np.inf, np.inf, (1,), np.float32),
+            "steering": gym.spaces.Box(-1.0, 1.0, (1,), np.float32),
+            "prev_action": gym.spaces.Box(-1.0, 1.0, (2,), np.float32),
+        }
+    )
+    act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+    agent_cfg = OmegaConf.merge(
+        OmegaConf.load(REPO / "conf/agent/dreamer.yaml"), OmegaConf.from_dotlist(args.agent_set)
+    )
+    encoder_cfg = OmegaConf.load(REPO / "conf/encoder/mlp.yaml")
+    models = {name: OmegaConf.load(REPO / f"conf/model/{name}.yaml") for name in args.presets}
+    if args.set:
+        models["custom"] = OmegaConf.merge(
+            OmegaConf.load(REPO / "conf/model/cpu.yaml"), OmegaConf.from_dotlist(args.set)
+        )
+
+    B, T = args.batch, args.length
+    gen = torch.Generator().manual_seed(0)
+    batch = {k: torch.rand(B, T, *s.shape, generator=gen) for k, s in obs_space.spaces.items()}
+    batch["action"] = torch.rand(B, T, 2, generator=gen) * 2 - 1
+    batch["reward"] = torch.randn(B, T, generator=gen)
+    batch["is_first"] = torch.rand(B, T, generator=gen) < 0.01
+    batch["is_terminal"] = torch.rand(B, T, generator=gen) < 0.005
+
+    rows = []
+    for name, model in models.items():
+        cfg = OmegaConf.create({"agent": agent_cfg, "model": model, "encoder": encoder_cfg})
+        torch.manual_seed(0)
+        agent = build_agent(cfg, obs_space, act_space, "cpu")
+        counts = agent.param_counts()
+        repeats = args.slow_repeats if name == "size12m" else args.repeats
+        for _ in range(args.warmup):
+            agent.train_step(batch)
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            agent.train_step(batch)
+            times.append(time.perf_counter() - start)
+        times.sort()
+        state = agent.initial_state(1)
+        obs = {k: torch.rand(1, *s.shape) for k, s in obs_space.spaces.items()}
+        first = torch.zeros(1, dtype=torch.bool)
+        lat = []
+        for i in range(args.policy_steps + 20):
+            start = time.perf_counter()
+            _, state = agent.policy(obs, state, first, explore=True)
+            if i >= 20:
+                lat.append(time.perf_counter() - start)
+        lat_ms = np.array(lat) * 1e3
+        med = times[len(times) // 2]
+        rows.append(
+            (
+                name,
+                dict(model),
+                counts,
+                med,
+                times[0],
+                len(times),
+                float(np.median(lat_ms)),
+                float(np.percentile(lat_ms, 99)),
+            )
+        )
+
+    print(
+        f"machine: {cpu_model()}, {len(__import__('os').sched_getaffinity(0))} cores usable, "
+        f"torch {torch.__version__}, {torch.get_num_threads()} threads, "
+        f"compute_dtype {agent_cfg.compute_dtype}, batch {B} x {T}"
+    )
+    head = (
+        f"{'preset':8s} {'deter/hid/cls/units':>20s} {'WM':>10s} {'actor':>9s} "
+        f"{'critic':>9s} {'s/update':>9s} {'min':>7s} {'upd/s':>6s} {'n':>3s} "
+        f"{'pol ms':>7s} {'p99':>6s}"
+    )
+    print(head)
+    print("-" * len(head))
+    for name, m, c, med, best, n, lmed, lp99 in rows:
+        shape = f"{m['deter']}/{m['hidden']}/{m['classes']}/{m['units']}"
+        print(
+            f"{name:8s} {shape:>20s} {c['world_model']:>10,} {c['actor']:>9,} "
+            f"{c['critic']:>9,} {med:>9.3f} {best:>7.3f} {1 / med:>6.2f} {n:>3d} "
+            f"{lmed:>7.3f} {lp99:>6.3f}"
+        )
+
+
+if __name__ == "__main__":
+    main()

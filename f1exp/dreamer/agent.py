@@ -1,0 +1,229 @@
+"""DreamerAgent: the world model, actor-critic and optimiser behind the trainer's API."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from typing import Any, NamedTuple
+
+import gymnasium as gym
+import numpy as np
+import torch
+from torch import nn
+
+from .behavior import ActorCritic
+from .config import parse
+from .cpu_memory import retain_freed_memory
+from .optim import LaProp, count_params
+from .world_model import WorldModel
+
+COMPUTE_DTYPES = {"float32": torch.float32, "bfloat16": torch.bfloat16}
+
+
+class PolicyState(NamedTuple):
+    """Recurrent state of the acting policy: RSSM (deter, stoch) and the previous action."""
+
+    deter: torch.Tensor  # (B, deter)
+    stoch: torch.Tensor  # (B, stoch, classes)
+    action: torch.Tensor  # (B, act_dim), the action sent at the previous step
+
+
+class DreamerAgent:
+    """See f1exp/dreamer/__init__.py for the contract."""
+
+    def __init__(
+        self, obs_space: gym.spaces.Dict, act_dim: int, cfg: Any, device: torch.device | str = "cpu"
+    ):
+        agent, model, encoder = parse(cfg)
+        self.cfg, self.model_cfg = agent, model
+        self.device = torch.device(device)
+        self.obs_keys = sorted(obs_space.spaces)
+        self.act_dim = act_dim
+        self.wm = WorldModel(obs_space, act_dim, agent, model, encoder)
+        self.ac = ActorCritic(self.wm.rssm.feat_dim, act_dim, agent, model.units)
+        self.modules = nn.ModuleDict(dict(wm=self.wm, ac=self.ac)).to(self.device)
+        self.wm.twohot.to(self.device)
+        o = agent.opt
+        self.opt = LaProp(
+            self.param_groups(),
+            o.lr,
+            o.eps,
+            o.beta1,
+            o.beta2,
+            o.warmup,
+            o.clip,
+            o.agc,
+            o.agc_pmin,
+            o.max_norm,
+        )
+        self.updates = 0
+        self.nonfinite_skips = 0
+        if agent.compute_dtype not in COMPUTE_DTYPES:
+            raise ValueError(
+                f"agent.compute_dtype = {agent.compute_dtype!r}: use one of "
+                f"{sorted(COMPUTE_DTYPES)}"
+            )
+        self.compute_dtype = COMPUTE_DTYPES[agent.compute_dtype]
+        self.wm.rssm.compile_steps(agent.compile)
+        m = agent.cpu_memory
+        if self.device.type == "cpu" and m.retain:
+            retain_freed_memory(m.mmap_threshold, m.trim_threshold, m.top_pad)
+
+    def autocast(self):
+        """Matmuls in the compute dtype (reference: bfloat16 compute, float32 parameters);
+        distributions and losses cast their inputs to float32. Used for imagination and the
+        actor-critic heads (batches of B x T x H rows); the world model's sequential filter runs
+        on only B rows per step, where casts cost more than bfloat16 saves, so it stays float32."""
+        return torch.autocast(
+            self.device.type, dtype=self.compute_dtype, enabled=self.compute_dtype != torch.float32
+        )
+
+    # ----- parameters -----
+    def param_groups(self) -> dict[str, list[nn.Parameter]]:
+        return {
+            "world_model": list(self.wm.parameters()),
+            "actor": list(self.ac.actor.parameters()),
+            "critic": list(self.ac.critic.net.parameters()),
+        }
+
+    def param_counts(self) -> dict[str, int]:
+        """Trainable parameters of world_model, actor, critic (the slow critic copy, a target
+        network, is not counted)."""
+        return {k: count_params(v) for k, v in self.param_groups().items()}
+
+    def parameters(self):
+        """Every trainable parameter (all groups)."""
+        return [p for group in self.param_groups().values() for p in group]
+
+    # ----- acting -----
+    def initial_state(self, batch: int) -> PolicyState:
+        deter, stoch = self.wm.rssm.initial(batch, self.device)
+        return PolicyState(deter, stoch, torch.zeros(batch, self.act_dim, device=self.device))
+
+    @torch.inference_mode()
+    def policy(
+        self,
+        obs: Mapping[str, torch.Tensor],
+        state: PolicyState,
+        is_first: torch.Tensor,
+        explore: bool,
+    ) -> tuple[torch.Tensor, PolicyState]:
+        """One step for B envs. Where is_first, the state is reset before the step. explore=True
+        samples the action, False takes the policy mean (the reference always samples). The
+        latent is sampled either way, as in the reference. Actions are clipped to [-1, 1]."""
+        obs = {
+            k: torch.as_tensor(obs[k], dtype=torch.float32, device=self.device)
+            for k in self.wm.encoder.keys
+        }
+        is_first = torch.as_tensor(is_first, dtype=torch.bool, device=self.device)
+        tokens = self.wm.encoder(obs)
+        deter, stoch = self.wm.rssm.obs_step(
+            state.deter, state.stoch, state.action, is_first, tokens
+        )
+        mean, std = self.ac.actor.dist(self.wm.rssm.feat(deter, stoch))
+        action = mean + std * torch.randn_like(mean) if explore else mean
+        action = action.clamp(-1.0, 1.0)
+        return action, PolicyState(deter, stoch, action)
+
+    # ----- learning -----
+    def _to_device(self, batch: Mapping[str, Any]) -> dict[str, torch.Tensor]:
+        need = [*self.obs_keys, "action", "reward", "is_first", "is_terminal"]
+        missing = [k for k in need if k not in batch]
+        if missing:
+            raise KeyError(f"train_step batch lacks {missing} (has {sorted(batch)})")
+        out = {}
+        for k in need:
+            dtype = torch.bool if k.startswith("is_") else torch.float32
+            out[k] = torch.as_tensor(batch[k], device=self.device).to(dtype)
+        B, T = out["reward"].shape
+        if out["action"].shape != (B, T, self.act_dim):
+            raise ValueError(
+                f"batch action shape {tuple(out['action'].shape)} != {(B, T, self.act_dim)}"
+            )
+        return out
+
+    def train_step(self, batch: Mapping[str, Any]) -> dict[str, float]:
+        """One update of world model, actor and critic on a (B, T) batch; returns metrics.
+        If an input, the loss or a gradient is not finite, nothing is updated (weights, optimiser
+        moments, return statistics, slow critic) and train/nonfinite_skips counts it."""
+        start = time.perf_counter()
+        batch = self._to_device(batch)
+        self.modules.train()
+        wm_loss, metrics, (deter, stoch, feat) = self.wm.loss(batch)
+        with self.autocast():
+            ac_loss, ac_metrics, ret_stats = self.ac.loss(self.wm, deter, stoch, feat, batch)
+        metrics.update(ac_metrics)
+        loss = wm_loss + ac_loss
+        # A non-finite input can hide behind a finite loss (twohot clips an infinite reward to
+        # the outer bin), so the inputs are checked too.
+        finite_inputs = all(
+            bool(torch.isfinite(v).all()) for v in batch.values() if v.is_floating_point()
+        )
+        self.opt.zero_grad()
+        applied = False
+        if finite_inputs and bool(torch.isfinite(loss)):
+            loss.backward()
+            applied, opt_metrics = self.opt.step()
+            metrics.update({f"opt/{k}": v for k, v in opt_metrics.items()})
+        self.opt.zero_grad()
+        if applied:
+            self.ac.retnorm.commit(ret_stats)
+            slow = self.cfg.slow_critic
+            if self.updates % slow.every == 0:
+                self.ac.critic.update_slow(slow.rate)
+            self.updates += 1
+        else:
+            self.nonfinite_skips += 1
+        keys = list(metrics)
+        values = torch.stack(
+            [torch.as_tensor(metrics[k], dtype=torch.float32).detach().cpu() for k in keys]
+        ).tolist()
+        out = dict(zip(keys, values, strict=True))
+        out["loss/total"] = float(loss.detach())
+        out["train/nonfinite_skips"] = float(self.nonfinite_skips)
+        out["train/updates"] = float(self.updates)
+        out["train/step_seconds"] = time.perf_counter() - start
+        return out
+
+    # ----- checkpoints -----
+    def state_dict(self) -> dict:
+        return {
+            "modules": self.modules.state_dict(),
+            "optimizer": self.opt.state_dict(),
+            "updates": self.updates,
+            "nonfinite_skips": self.nonfinite_skips,
+        }
+
+    def load_state_dict(self, state: Mapping) -> None:
+        self.modules.load_state_dict(state["modules"])
+        self.opt.load_state_dict(state["optimizer"])
+        self.updates = int(state["updates"])
+        self.nonfinite_skips = int(state["nonfinite_skips"])
+
+
+def build_agent(
+    cfg: Any,
+    obs_space: gym.spaces.Dict,
+    act_space: gym.spaces.Box,
+    device: torch.device | str = "cpu",
+) -> DreamerAgent:
+    """The agent for a root config with `agent`, `model` and `encoder` nodes."""
+    if not isinstance(act_space, gym.spaces.Box) or len(act_space.shape) != 1:
+        raise ValueError(f"DreamerAgent needs a 1-D Box action space, got {act_space}")
+    if not (np.allclose(act_space.low, -1.0) and np.allclose(act_space.high, 1.0)):
+        raise ValueError(f"actions must be normalised to [-1, 1], got {act_space}")
+    return DreamerAgent(obs_space, act_space.shape[0], cfg, device)
+
+
+def parameter_counts(agent: DreamerAgent) -> dict[str, int]:
+    """{world_model, actor, critic}: trainable parameters of each part."""
+    return agent.param_counts()
+
+
+def param_summary(agent: DreamerAgent) -> str:
+    """One line of parameter counts, for the trainer to print at start."""
+    c = agent.param_counts()
+    return (
+        f"DreamerV3 parameters: world model {c['world_model']:,}, actor {c['actor']:,}, "
+        f"critic {c['critic']:,}, total {sum(c.values()):,}"
+    )

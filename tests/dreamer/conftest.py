@@ -1,0 +1,93 @@
+"""Fixtures of the DreamerV3 tests: the env's observation space, configs from conf/ with a tiny
+model for speed, and random batches (pytest's importlib mode: helpers travel as fixtures)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import SimpleNamespace
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+from omegaconf import OmegaConf
+
+# The machine has two cores shared with other test runs.
+torch.set_num_threads(1)
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+# Small shapes so that a train_step takes tens of milliseconds.
+TINY_MODEL = {
+    "deter": 64,
+    "hidden": 16,
+    "stoch": 8,
+    "classes": 4,
+    "units": 16,
+    "enc_units": 16,
+    "dec_units": 16,
+    "blocks": 4,
+}
+
+
+def obs_space(beams: int = 108) -> gym.spaces.Dict:
+    return gym.spaces.Dict(
+        {
+            "lidar": gym.spaces.Box(0.0, 1.0, (beams,), np.float32),
+            "speed": gym.spaces.Box(-np.inf, np.inf, (1,), np.float32),
+            "steering": gym.spaces.Box(-1.0, 1.0, (1,), np.float32),
+            "prev_action": gym.spaces.Box(-1.0, 1.0, (2,), np.float32),
+        }
+    )
+
+
+ACT_SPACE = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+
+def make_cfg(model: str | dict = "tiny", **agent_overrides):
+    """Root config from the YAML files; `model` a preset name or a dict of shapes."""
+    agent = OmegaConf.load(CONF / "agent" / "dreamer.yaml")
+    agent = OmegaConf.merge(
+        agent,
+        OmegaConf.from_dotlist([f"{k.replace('__', '.')}={v}" for k, v in agent_overrides.items()]),
+    )
+    if model == "tiny":
+        model = TINY_MODEL
+    node = (
+        OmegaConf.load(CONF / "model" / f"{model}.yaml")
+        if isinstance(model, str)
+        else OmegaConf.create(model)
+    )
+    return OmegaConf.create(
+        {"agent": agent, "model": node, "encoder": OmegaConf.load(CONF / "encoder" / "mlp.yaml")}
+    )
+
+
+def random_batch(space: gym.spaces.Dict, B: int = 4, T: int = 16, seed: int = 0) -> dict:
+    gen = torch.Generator().manual_seed(seed)
+    batch = {k: torch.rand(B, T, *s.shape, generator=gen) for k, s in space.spaces.items()}
+    batch["action"] = torch.rand(B, T, 2, generator=gen) * 2 - 1
+    batch["reward"] = torch.randn(B, T, generator=gen)
+    batch["is_first"] = torch.zeros(B, T, dtype=torch.bool)
+    batch["is_first"][:, 0] = True
+    batch["is_first"][0, T // 2] = True
+    batch["is_terminal"] = torch.zeros(B, T, dtype=torch.bool)
+    batch["is_terminal"][0, T // 2 - 1] = True
+    return batch
+
+
+@pytest.fixture
+def space() -> gym.spaces.Dict:
+    return obs_space()
+
+
+@pytest.fixture
+def helpers():
+    """The helper functions and constants above, for tests that build their own objects."""
+
+    return SimpleNamespace(
+        obs_space=obs_space,
+        make_cfg=make_cfg,
+        random_batch=random_batch,
+        tiny_model=TINY_MODEL,
+        act_space=ACT_SPACE,
+    )

@@ -1,0 +1,177 @@
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from f1exp.dreamer import build_agent, param_summary, parameter_counts
+
+REQUIRED = (
+    "loss/world_model",
+    "loss/actor",
+    "loss/critic",
+    "world_model/kl",
+    "loss/reward",
+    "loss/decoder",
+    "actor/entropy",
+    "return_scale",
+    "train/nonfinite_skips",
+)
+
+
+def make_agent(space, helpers, seed=0, **overrides):
+    torch.manual_seed(seed)
+    return build_agent(helpers.make_cfg(**overrides), space, helpers.act_space)
+
+
+def snapshot(agent):
+    return [p.detach().clone() for p in agent.modules.parameters()] + [
+        b.detach().clone() for b in agent.modules.buffers()
+    ]
+
+
+def test_policy_shapes_range_and_reset(space, helpers):
+    agent = make_agent(space, helpers)
+    B = 3
+    state = agent.initial_state(B)
+    obs = {k: torch.rand(B, *s.shape) for k, s in space.spaces.items()}
+    first = torch.tensor([True, False, True])
+    action, state = agent.policy(obs, state, first, explore=True)
+    assert action.shape == (B, 2) and action.abs().max() <= 1.0
+    assert state.deter.shape == (B, helpers.tiny_model["deter"])
+    assert torch.equal(state.action, action)
+    mean1, _ = agent.policy(obs, state, torch.ones(B, dtype=torch.bool), explore=False)
+    # After a reset the previous state is forgotten: same obs -> same latent input as step one.
+    torch.manual_seed(5)
+    a, _ = agent.policy(obs, state, torch.ones(B, dtype=torch.bool), explore=False)
+    torch.manual_seed(5)
+    b, _ = agent.policy(obs, agent.initial_state(B), torch.ones(B, dtype=torch.bool), explore=False)
+    assert torch.equal(a, b)
+
+
+def test_train_step_metrics_and_param_counts(space, helpers):
+    agent = make_agent(space, helpers)
+    metrics = agent.train_step(helpers.random_batch(space, 4, 16))
+    assert set(REQUIRED) <= set(metrics)
+    assert all(isinstance(v, float) and math.isfinite(v) for v in metrics.values())
+    assert metrics["train/nonfinite_skips"] == 0.0 and metrics["train/updates"] == 1.0
+    counts = parameter_counts(agent)
+    assert set(counts) == {"world_model", "actor", "critic"}
+    assert sum(counts.values()) == sum(p.numel() for p in agent.parameters())
+    assert "world model" in param_summary(agent)
+
+
+def test_numpy_batch_from_the_replay_works(space, helpers):
+    agent = make_agent(space, helpers)
+    batch = {k: v.numpy() for k, v in helpers.random_batch(space, 2, 8).items()}
+    assert math.isfinite(agent.train_step(batch)["loss/world_model"])
+
+
+def test_poisoned_batch_leaves_weights_untouched(space, helpers):
+    agent = make_agent(space, helpers, opt__warmup=0)
+    batch = helpers.random_batch(space, 4, 16)
+    agent.train_step(batch)
+    before = snapshot(agent)
+    moments = [t.clone() for t in agent.opt.nu + agent.opt.mu]
+    poisoned = {k: v.clone() for k, v in batch.items()}
+    poisoned["lidar"][1, 3, 7] = float("nan")
+    metrics = agent.train_step(poisoned)
+    assert metrics["train/nonfinite_skips"] == 1.0 and metrics["train/updates"] == 1.0
+    assert all(torch.equal(a, b) for a, b in zip(before, snapshot(agent), strict=True))
+    assert all(torch.equal(a, b) for a, b in zip(moments, agent.opt.nu + agent.opt.mu, strict=True))
+    inf_reward = {k: v.clone() for k, v in batch.items()}
+    inf_reward["reward"][0, 0] = float("inf")
+    assert agent.train_step(inf_reward)["train/nonfinite_skips"] == 2.0
+    assert agent.train_step(batch)["train/updates"] == 2.0  # a clean batch trains again
+
+
+def test_state_dict_round_trip_gives_identical_outputs(space, helpers):
+    agent = make_agent(space, helpers, seed=0, opt__warmup=0)
+    batch = helpers.random_batch(space, 4, 16)
+    for _ in range(2):
+        agent.train_step(batch)
+    other = make_agent(space, helpers, seed=123, opt__warmup=0)
+    other.load_state_dict(agent.state_dict())
+    obs = {k: torch.rand(2, *s.shape) for k, s in space.spaces.items()}
+    first = torch.ones(2, dtype=torch.bool)
+    outs = []
+    for a in (agent, other):
+        torch.manual_seed(7)
+        action, _ = a.policy(obs, a.initial_state(2), first, explore=True)
+        torch.manual_seed(7)
+        metrics = a.train_step(batch)
+        outs.append((action, metrics))
+    assert torch.equal(outs[0][0], outs[1][0])
+    skip = {"train/step_seconds"}
+    assert {k: v for k, v in outs[0][1].items() if k not in skip} == {
+        k: v for k, v in outs[1][1].items() if k not in skip
+    }
+
+
+def car_like_batch(B: int, T: int, beams: int, seed: int) -> dict:
+    """A hidden heading phase advances with the steering action; the lidar is a smooth function
+    of the phase (a corridor seen from a turning car), speed follows the speed action, reward is
+    the speed, and an episode ends where the phase leaves its track."""
+    rng = np.random.default_rng(seed)
+    angles = np.linspace(-2.35, 2.35, beams)
+    action = np.clip(np.cumsum(rng.normal(0, 0.3, (B, T, 2)), 1) * 0.3, -1, 1)
+    phase = np.cumsum(0.2 * action[..., 0], 1) + rng.uniform(-1, 1, (B, 1))
+    speed = 0.5 + 0.5 * np.concatenate([np.zeros((B, 1)), action[:, :-1, 1]], 1)
+    lidar = 0.5 + 0.4 * np.cos(angles[None, None] - phase[..., None])
+    is_first = np.zeros((B, T), bool)
+    is_first[:, 0] = True
+    return {
+        "lidar": lidar.astype(np.float32),
+        "speed": speed[..., None].astype(np.float32),
+        "steering": action[..., :1].astype(np.float32),
+        "prev_action": np.concatenate([np.zeros((B, 1, 2)), action[:, :-1]], 1).astype(np.float32),
+        "action": action.astype(np.float32),
+        "reward": speed.astype(np.float32),
+        "is_first": is_first,
+        "is_terminal": np.zeros((B, T), bool),
+    }
+
+
+def test_world_model_loss_falls_on_structured_data(space, helpers):
+    agent = make_agent(space, helpers, opt__warmup=0, opt__lr=1e-3)
+    batch = car_like_batch(8, 32, 108, seed=0)
+    first = agent.train_step(batch)
+    losses = [agent.train_step(batch)["loss/world_model"] for _ in range(60)]
+    assert np.mean(losses[-5:]) < 0.7 * first["loss/world_model"]
+    held_out = car_like_batch(8, 32, 108, seed=1)
+    with torch.no_grad():
+        loss = agent.wm.loss(agent._to_device(held_out))[0].item()
+    assert loss < 0.8 * first["loss/world_model"]  # it learned the structure, not the batch
+
+
+@pytest.mark.parametrize("preset", ["cpu", "size1m", "size12m"])
+def test_presets_build_with_their_sizes(space, helpers, preset):
+    torch.manual_seed(0)
+    agent = build_agent(helpers.make_cfg(preset), space, helpers.act_space)
+    total = sum(parameter_counts(agent).values())
+    assert (
+        agent.wm.rssm.deter == {"cpu": None, "size1m": 512, "size12m": 2048}[preset]
+        or preset == "cpu"
+    )
+    if preset == "cpu":
+        assert 1_000_000 <= total <= 3_000_000  # the CPU default's brief
+    if preset == "size12m":
+        assert 8_000_000 <= total <= 16_000_000
+
+
+def test_bad_config_names_the_key(space, helpers):
+    cfg = helpers.make_cfg()
+    cfg.agent.imag_lenght = 15
+    with pytest.raises(ValueError, match="imag_lenght"):
+        build_agent(cfg, space, helpers.act_space)
+    cfg = helpers.make_cfg()
+    del cfg.model["deter"]
+    with pytest.raises(ValueError, match="deter"):
+        build_agent(cfg, space, helpers.act_space)
+    cfg = helpers.make_cfg(compute_dtype="float16")
+    with pytest.raises(ValueError, match="compute_dtype"):
+        build_agent(cfg, space, helpers.act_space)
+    cfg = helpers.make_cfg()
+    cfg.encoder.name = "cnn_polar_not_yet"
+    with pytest.raises(KeyError, match="encoder.name"):
+        build_agent(cfg, space, helpers.act_space)
