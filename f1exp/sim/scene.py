@@ -16,6 +16,23 @@ are compiled into two models, because each job is fastest alone:
   and without it mj_multiRay culls nothing (no per-geom bounding angles, no range cutoff).
   With `ray_geoms="box"` the ray model holds the solid pieces instead. bench_sim measures both.
 
+Rays must not slip between triangles, and MuJoCo's float32 mesh vertices open two kinds of
+cracks (a beam through or within ~1e-7 m of a vertex read past the wall, e.g. 8.6 m for 0.8 m):
+- inside a mesh: MuJoCo builds a mesh's bounding-volume tree (and the geom's bounding box) from
+  its double vertices, then narrows the vertices to float32, and mj_ray tests the float32
+  triangles against the double boxes. A triangle pokes out of its own box by up to half a float32
+  ulp; a ray through that sliver is culled by the box of the triangle it meets, while the
+  neighbour's box admits it but the neighbour's triangle does not. `_pad_mesh_bounds` grows every
+  box of the ray model's meshes by a full ulp of the mesh's largest coordinate, after compiling.
+- between two strips: each mesh's vertices are rounded in its own frame, so neighbouring strips
+  meet at their shared vertex only to float32 precision (a gap or an overlap). Each strip
+  therefore runs on a sliver into the next strip's first segment (`_seam_overlap`), across the
+  seam to where the next strip covers the wall with a triangle's inside; the last strip so
+  overlaps the first, across the polyline's closing vertex. The sliver lies on the wall line.
+  Each strip's vertices are written relative to its first point (the geom's position, kept in
+  double), so float32 rounds them at the strip's scale, not at the track's (about 0.1 um on a
+  2.5 m strip, against 1 um 30 m from the world origin).
+
 Geom groups keep the car out of its own rays: rays see only RAY_GROUP. Contact bits: WHEEL_BIT
 pairs wheels with the ground, BODY_BIT pairs the car's body (or a footprint) with walls.
 """
@@ -40,6 +57,12 @@ RAY_GEOMS = ("mesh", "box")
 # face a thickness; at sensor height a face moves by less than a micrometre.
 _STRIP_LEAN = 1e-7
 _PRISM_TAPER = 1e-5
+# Float32 ulps (relative to a strip's extent) by which a strip runs into the next one. A strip's
+# coordinates are at most its extent in magnitude, and MuJoCo rounds them to float32 twice (on
+# parsing, and after moving them to the mesh's inertial frame), each time by at most half an ulp
+# per coordinate: two strips' copies of a shared vertex lie at most 2 sqrt(3) ulps apart. 8
+# leaves a margin (2.5 um on the default 2.5 m strips).
+_SEAM_ULPS = 8.0
 
 
 @dataclass(frozen=True)
@@ -135,20 +158,45 @@ def _strip_mesh(chain: np.ndarray, normals: np.ndarray, spec: WallSpec) -> tuple
     return _fmt(verts), " ".join(map(str, faces.ravel()))
 
 
+def _seam_overlap(runs: list[np.ndarray], p: np.ndarray, spec: WallSpec) -> float:
+    """How far (m) a strip must run into the next one to bridge their float32 seam (the
+    strips' extents: the diagonal of a run's bounding box, wall height included, plus the
+    thickness that the hull vertex behind it adds)."""
+    extent = max(
+        float(np.linalg.norm([*np.ptp(p[idx], axis=0), spec.height])) + spec.thickness
+        for idx in runs
+    )
+    return _SEAM_ULPS * float(np.finfo(np.float32).eps) * extent
+
+
 def _ray_meshes(p: np.ndarray, n: np.ndarray, spec: WallSpec, tag: str) -> tuple[list, list]:
-    """Ray-only strips over runs of `segments_per_mesh` segments: (asset XML, geom XML)."""
+    """Ray-only strips over runs of `segments_per_mesh` segments, each running on a sliver into
+    the next one's first segment (module docstring): (asset XML, geom XML)."""
     m = len(p)
     vn = n + np.roll(n, 1, axis=0)  # point normals: mean of the two adjacent segments' normals
     vn /= np.maximum(np.hypot(*vn.T), np.finfo(float).tiny)[:, None]
+    # Each run's points, plus the far end of the next segment (modulo m: the last run ends at
+    # the first point and goes on into the first segment).
+    runs = [
+        np.arange(start, min(start + spec.segments_per_mesh, m) + 2) % m
+        for start in range(0, m, spec.segments_per_mesh)
+    ]
+    overlap = _seam_overlap(runs, p, spec)
     assets, geoms = [], []
-    for c, start in enumerate(range(0, m, spec.segments_per_mesh)):
-        idx = np.arange(start, min(start + spec.segments_per_mesh, m) + 1) % m
-        verts, faces = _strip_mesh(p[idx], vn[idx], spec)
+    for c, idx in enumerate(runs):
+        origin = p[idx[0]]
+        chain, normals = p[idx] - origin, vn[idx]
+        seam, after = chain[-2], chain[-1] - chain[-2]
+        part = overlap / float(np.hypot(*after))
+        if part < 1.0:  # else the whole next segment
+            chain[-1] = seam + part * after
+            normals[-1] = n[idx[-2]]  # a point inside that segment leans along its normal
+        verts, faces = _strip_mesh(chain, normals, spec)
         name = f"{tag}_strip_{c}"
         assets.append(f'<mesh name="{name}" vertex="{verts}" face="{faces}" inertia="shell"/>')
         geoms.append(
-            f'<geom name="{name}" type="mesh" mesh="{name}" group="{RAY_GROUP}" contype="0" '
-            f'conaffinity="{RAY_BIT}" rgba=".5 .5 .55 1"/>'
+            f'<geom name="{name}" type="mesh" mesh="{name}" pos="{_fmt(origin)} 0" '
+            f'group="{RAY_GROUP}" contype="0" conaffinity="{RAY_BIT}" rgba=".5 .5 .55 1"/>'
         )
     return assets, geoms
 
@@ -217,12 +265,38 @@ def ray_geomgroup() -> np.ndarray:
     return mask
 
 
+def _pad_mesh_bounds(model: mujoco.MjModel) -> None:
+    """Grow the bounds that mj_ray culls a mesh's triangles with until they hold the triangles.
+
+    MuJoCo computes them from the double vertices before narrowing those to float32 (mjCMesh's
+    processing in user_mesh.cc), so a float32 triangle may lie outside them by half an ulp of
+    its coordinates: see the module docstring. The padding is a full float32 ulp bound of the
+    mesh's largest coordinate: each mesh's bounding-volume tree (`bvh_aabb`: centre and half
+    sizes in the mesh frame) and, for each mesh geom, the box mj_rayMesh tests first
+    (`geom_size`), the box mj_multiRay derives bounding angles from (`geom_aabb`) and the
+    bounding sphere of its cutoff test (`geom_rbound`).
+    """
+    eps = float(np.finfo(np.float32).eps)
+    pad = np.zeros(model.nmesh)
+    for k in range(model.nmesh):
+        adr, num = model.mesh_vertadr[k], model.mesh_vertnum[k]
+        pad[k] = eps * float(np.abs(model.mesh_vert[adr : adr + num]).max())
+        bvh = model.mesh_bvhadr[k]
+        model.bvh_aabb[bvh : bvh + model.mesh_bvhnum[k], 3:] += pad[k]
+    for g in np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_MESH):
+        grow = pad[model.geom_dataid[g]]
+        model.geom_size[g] += grow
+        model.geom_aabb[g, 3:] += grow
+        model.geom_rbound[g] += np.sqrt(3.0) * grow
+
+
 class RayScene:
     """The compiled ray scene; its geoms are static, so one mj_kinematics places them for good."""
 
     def __init__(self, walls: Sequence[np.ndarray], spec: WallSpec):
         self.spec = spec
         self.model = mujoco.MjModel.from_xml_string(ray_scene_xml(walls, spec))
+        _pad_mesh_bounds(self.model)
         self.data = mujoco.MjData(self.model)
         mujoco.mj_kinematics(self.model, self.data)
 

@@ -11,7 +11,7 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from f1exp.config import CONF_DIR
-from f1exp.sim.scene import Footprint, WallScene, WallSpec
+from f1exp.sim.scene import Footprint, RayScene, WallScene, WallSpec
 from f1exp.sim.wall_pieces import away_from_road, validate_walls, wall_pieces
 from f1exp.tracks.geometry import distance_to_polyline, point_in_polygon, polylines_cross
 
@@ -160,3 +160,28 @@ def test_bad_wall_spec_is_named(field, value):
     kwargs[field] = value
     with pytest.raises(ValueError, match=f"walls.{field}"):
         WallSpec(**kwargs)
+
+
+@pytest.mark.parametrize("ray_geoms", ["mesh", "box"])
+def test_ray_mesh_bounds_hold_the_float32_triangles(ray_geoms):
+    # mj_ray culls a mesh's float32 triangles with its bounding-volume tree and the geom's box;
+    # a triangle outside its own boxes is invisible to rays through that part (f1exp.sim.scene).
+    # Truth: the boxes recomputed here from the vertices MuJoCo stores.
+    outer, island = circle(6.0, 120), star()
+    model = RayScene([outer, island], WallSpec(0.3, THICKNESS, ray_geoms, 10, 0.5)).model
+    assert model.nmesh > 0  # strips, or the prisms of the star's clipped tips
+    for k in range(model.nmesh):
+        verts = model.mesh_vert[
+            model.mesh_vertadr[k] : model.mesh_vertadr[k] + model.mesh_vertnum[k]
+        ]
+        faces = model.mesh_face[
+            model.mesh_faceadr[k] : model.mesh_faceadr[k] + model.mesh_facenum[k]
+        ]
+        adr, num = model.mesh_bvhadr[k], model.mesh_bvhnum[k]
+        leaf = model.bvh_nodeid[adr : adr + num]
+        boxes = model.bvh_aabb[adr : adr + num][leaf >= 0]
+        tri = verts.astype(np.float64)[faces[leaf[leaf >= 0]]]  # (leaves, 3, 3)
+        assert np.all(tri.min(axis=1) > boxes[:, :3] - boxes[:, 3:])
+        assert np.all(tri.max(axis=1) < boxes[:, :3] + boxes[:, 3:])
+        geom = np.flatnonzero(model.geom_dataid == k)[0]
+        assert np.all(np.abs(verts) < model.geom_size[geom])
