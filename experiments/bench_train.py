@@ -3,7 +3,9 @@ latency per model preset, on a synthetic batch with the env's observation shapes
 
     uv run python experiments/bench_train.py                   # cpu and size1m, 2 threads
     uv run python experiments/bench_train.py --presets cpu size1m size12m --threads 1
-    uv run python experiments/bench_train.py --set deter=256 hidden=256 classes=16 units=256
+    uv run python experiments/bench_train.py --set deter=256 hidden=256 classes=16 units=256 \
+        enc_units=256 dec_units=256     # the peers' "small" shape (about 2.6 M parameters)
+    uv run python experiments/bench_train.py --agent-set compile=true
 
 Timings are medians (and minima) over `--repeats` updates after `--warmup` updates; the minimum
 is the figure least disturbed by other processes on a shared machine. torch.set_num_threads is
@@ -13,6 +15,7 @@ called before any other torch work, so the thread pools really have that size.
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import sys
 import time
@@ -143,9 +146,10 @@ def main() -> None:
         )
 
     print(
-        f"machine: {cpu_model()}, {len(__import__('os').sched_getaffinity(0))} cores usable, "
+        f"machine: {cpu_model()}, {len(os.sched_getaffinity(0))} cores usable, "
         f"torch {torch.__version__}, {torch.get_num_threads()} threads, "
-        f"compute_dtype {agent_cfg.compute_dtype}, batch {B} x {T}"
+        f"compute_dtype {agent_cfg.compute_dtype}, compile {agent_cfg.compile}, batch {B} x {T}, "
+        f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}"
     )
     head = (
         f"{'preset':8s} {'deter/hid/cls/units':>20s} {'WM':>10s} {'actor':>9s} "

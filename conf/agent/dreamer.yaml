@@ -44,11 +44,13 @@ opt:
   beta2: 0.999          # RMS
   warmup: 1000          # updates of linear learning-rate warm-up from 0
   clip: agc             # agc (adaptive, per parameter) | global_norm | none
-  agc: 0.3              # AGC: update norm <= agc x max(agc_pmin, parameter norm)
+  agc: 0.3              # AGC: each tensor's gradient norm <= agc x max(agc_pmin, its norm)
   agc_pmin: 1.0e-3
-  max_norm: 100.0       # global_norm clipping threshold
-compute_dtype: bfloat16 # matmul precision (reference: bfloat16 compute, float32 parameters) | float32
-compile: false          # torch.compile the RSSM loop bodies (see experiments/bench_train.py)
+  max_norm: 100.0       # clip: global_norm threshold (an alternative; the reference uses AGC)
+compute_dtype: bfloat16 # imagination + actor-critic matmuls (reference: bfloat16 compute, float32
+                        # parameters) | float32; the world model's B-row filter stays float32
+compile: false          # torch.compile the RSSM loop bodies: ~25 % faster updates on CPU after
+                        # ~40 s of compiling; worth it for long runs (f1exp/dreamer/rssm.py)
 cpu_memory:             # glibc malloc keeps freed memory (f1exp/dreamer/cpu_memory.py), CPU only
   retain: true
   mmap_threshold: 1073741824   # bytes: allocations below come from the heap

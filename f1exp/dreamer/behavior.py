@@ -140,7 +140,7 @@ class ActorCritic(nn.Module):
 
     def imagine(self, wm, deter: torch.Tensor, stoch: torch.Tensor):
         """Imagined rollouts from (N, D), (N, S, C) starts with actions sampled from the actor:
-        feat (N, H+1, F) and actions (N, H, A), both without gradient."""
+        feat (H+1, N, F) and actions (H, N, A), time-major, both without gradient."""
 
         def policy(feat: torch.Tensor) -> torch.Tensor:
             mean, std = self.actor.dist(feat)
@@ -158,32 +158,38 @@ class ActorCritic(nn.Module):
             deter[:, -K:].reshape(B * K, -1).detach(),
             stoch[:, -K:].reshape(B * K, *stoch.shape[2:]).detach(),
         )
+        # Time-major from here: (H+1, N, ...) over the imagined states, (H, N, ...) over steps.
         img_feat, actions = self.imagine(wm, *starts)
-        mean, std = self.actor.dist(img_feat[:, :-1])
+        H = actions.shape[0]
+        mean, std = self.actor.dist(img_feat[:-1])
         with torch.no_grad():
             # Rewards of the start states and the slow critic's value of the last state are
             # never used (lambda-returns read r_1..r_H; the regulariser covers states 0..H-1).
-            rew = F.pad(wm.reward_mean(img_feat[:, 1:]), (1, 0))
+            rew = wm.reward_mean(img_feat[1:])
             con = wm.continue_prob(img_feat)
-            slow_in = img_feat if cfg.slowtar else img_feat[:, :-1]
-            slow = twohot.mean(self.critic.slow(slow_in))
+            slow = twohot.mean(self.critic.slow(img_feat if cfg.slowtar else img_feat[:-1]))
         val_logits = self.critic(img_feat)
         val = twohot.mean(val_logits.detach())
         tarval = slow if cfg.slowtar else val
         disc = 1.0 if cfg.contdisc else self.gamma
-        weight = torch.cumprod(disc * con, 1) / disc
-        ret = lambda_return(rew, tarval, 1.0 - con, torch.zeros_like(con), disc, cfg.lam)
+        weight = torch.cumprod(disc * con, 0) / disc
+        ret = lambda_return(  # batch-major (N, H), as the replayed-value loss needs it
+            F.pad(rew, (0, 0, 1, 0)).t(),
+            tarval.t(),
+            1.0 - con.t(),
+            torch.zeros_like(con.t()),
+            disc,
+            cfg.lam,
+        )
+        ret_t = ret.t()
         stats = self.retnorm.candidate(ret)
-        adv = (ret - tarval[:, :-1]) / self.retnorm.scale(stats)
+        adv = (ret_t - tarval[:-1]) / self.retnorm.scale(stats)
         logpi = normal_logp(actions, mean, std)
         ent = normal_entropy(std)
-        w = weight[:, :-1]
+        w = weight[:-1]
         policy_loss = (w * -(logpi * adv + cfg.actent * ent)).mean()
         value_loss = (
-            w
-            * twohot.loss(
-                val_logits[:, :-1], ret, slow[:, : ret.shape[1]], scales=(1.0, cfg.slowreg)
-            )
+            w * twohot.loss(val_logits[:-1], ret_t, slow[:H], scales=(1.0, cfg.slowreg))
         ).mean()
         total = scales.policy * policy_loss + scales.value * value_loss
         metrics = {
@@ -193,7 +199,7 @@ class ActorCritic(nn.Module):
             "actor/std": std.mean().detach(),
             "return_scale": self.retnorm.scale(stats),
             "imag/return": ret.mean(),
-            "imag/reward": rew[:, 1:].mean(),
+            "imag/reward": rew.mean(),
             "imag/continue": con.mean(),
             "imag/value": val.mean(),
             "imag/adv_mag": adv.abs().mean(),

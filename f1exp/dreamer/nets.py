@@ -65,25 +65,35 @@ class BlockLinear(nn.Module):
         init_kernel_(self.weight, fan_in or inp)
         self.bias = nn.Parameter(torch.zeros(out)) if bias else None
 
+    def grouped(self, x: torch.Tensor) -> torch.Tensor:
+        """The block products of x (N, inp) WITHOUT the bias, block-major: (blocks, N, out/g).
+        Callers that go on elementwise fold the bias and the layout change into their next op,
+        instead of paying two copies of the output (bias broadcast, transpose)."""
+        x = x.reshape(-1, self.blocks, self.inp // self.blocks).transpose(0, 1)
+        return torch.bmm(x, self.weight.to(x.dtype))
+
+    def grouped_bias(self) -> torch.Tensor | None:
+        """The bias shaped (blocks, 1, out/blocks), to add to `grouped`'s output."""
+        return None if self.bias is None else self.bias.view(self.blocks, 1, -1)
+
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         lead = x.shape[:-1]
-        x = x.reshape(-1, self.blocks, self.inp // self.blocks).transpose(0, 1)
-        if self.bias is None:
-            y = torch.bmm(x, self.weight)
-        else:  # the bias folded into the batched matmul, one (blocks, 1, out/blocks) row each
-            y = torch.baddbmm(self.bias.view(self.blocks, 1, -1), x, self.weight)
+        y = self.grouped(x)
+        if self.bias is not None:
+            y = y + self.grouped_bias().to(y.dtype)
         return y.transpose(0, 1).reshape(*lead, self.out)
 
 
-# Above this many elements tanh is computed as 2 sigmoid(2x) - 1 (see `tanh`).
-FAST_TANH_MIN_NUMEL = 65536
+# Tensors below this many elements are "small": there, dispatch rather than memory traffic is
+# the cost, so one kernel beats a few cheaper passes (`tanh`, RMSNormFunction).
+SMALL_NUMEL = 65536
 
 
 def tanh(x: torch.Tensor) -> torch.Tensor:
     """tanh(x); on large tensors as 2 sigmoid(2x) - 1, since torch's CPU tanh kernel runs about
     6x slower than sigmoid. Small tensors (the sequential filter's) keep the single op, where
     dispatch rather than arithmetic is the cost."""
-    if x.numel() < FAST_TANH_MIN_NUMEL:
+    if x.numel() < SMALL_NUMEL:
         return torch.tanh(x)
     return torch.sigmoid(2.0 * x) * 2.0 - 1.0
 
@@ -104,12 +114,13 @@ _FUSED_RMS_NORM = getattr(torch.ops.aten, "_fused_rms_norm", None)
 class RMSNormFunction(torch.autograd.Function):
     """y = x / sqrt(mean(x^2) + eps) * w over the last axis, with a hand-written backward.
 
-    Forward + backward measured 2.4x faster than F.rms_norm on (16384, 256) bfloat16 on CPU, and
-    the forward is one kernel, which matters in the sequential RSSM loop."""
+    Forward + backward measured 2.4x faster than F.rms_norm on (16384, 256) bfloat16 on CPU.
+    Small inputs use torch's one-kernel forward; large ones a norm reduction and two passes,
+    2.8x faster than that kernel on (15360, 256) bfloat16 (it is a composite there)."""
 
     @staticmethod
     def forward(ctx, x: torch.Tensor, weight: torch.Tensor, eps: float) -> torch.Tensor:
-        if _FUSED_RMS_NORM is not None:
+        if _FUSED_RMS_NORM is not None and x.numel() < SMALL_NUMEL:
             y, rinv = _FUSED_RMS_NORM(x, [x.shape[-1]], weight, eps)
             rinv = rinv.to(x.dtype)
         else:

@@ -117,8 +117,10 @@ class RSSM(nn.Module):
     def compile_steps(self, enabled: bool) -> None:
         """torch.compile the two loop bodies (filter step with its backward, prior step).
 
-        Measured on 2 CPU cores, bfloat16: about 1.6x faster loops after about 20 s of
-        compilation per body and per batch shape; off by default (agent.compile)."""
+        Measured on this project's 2-core CPU machine (size1m, one thread): a full update 24 %
+        faster (0.53 -> 0.40 s of CPU) after about 40 s of compilation, repeated for every new
+        batch shape; the loss and gradients match eager mode. Off by default (agent.compile):
+        tests and short runs would mostly wait for the compiler."""
         self._filter_step = (
             torch.compile(self.filter_step, dynamic=False) if enabled else self.filter_step
         )
@@ -142,20 +144,30 @@ class RSSM(nn.Module):
 
     # ----- the sequential pieces -----
     def core(self, deter: torch.Tensor, stoch: torch.Tensor, act_emb: torch.Tensor) -> torch.Tensor:
-        """One GRU step on (N, deter), (N, stoch, classes) and the action embedding (N, hidden)."""
+        """One GRU step on (N, deter), (N, stoch, classes) and the action embedding (N, hidden).
+
+        The block products stay block-major (g, N, k): the first layer adds them to the shared
+        part through a transposed view, and the gates run block-major until the final lerp
+        writes the new state in the flat layout, so no output is copied just to move it.
+        """
+        g, k = self.blocks, self.deter // self.blocks
         x = torch.cat([self.in_deter(deter), self.in_stoch(stoch.flatten(-2)), act_emb], -1)
-        h = torch.addmm(self.hid_block(deter), x, self.hid_shared.weight.t())
-        h = self.hid_act(self.hid_norm(h))
+        shared = torch.addmm(self.hid_block.bias, x, self.hid_shared.weight.t())
+        h = shared.view(-1, g, k) + self.hid_block.grouped(deter).transpose(0, 1)
+        h = self.hid_act(self.hid_norm(h.view(-1, self.deter)))
         for layer in self.more_hid:
             h = self.hid_act(layer["norm"](layer["lin"](h)))
-        # Per block [reset, candidate, update] (reference flat2group + split), kept as views.
-        k = self.deter // self.blocks
-        gates = self.gru(h).view(-1, self.blocks, 3, k)
-        reset, cand, update = gates[:, :, 0], gates[:, :, 1], gates[:, :, 2]
-        cand = tanh(torch.sigmoid(reset) * cand)
-        update = torch.sigmoid(update + GRU_UPDATE_BIAS)
-        deter = deter.view(-1, self.blocks, k)
-        return torch.lerp(deter, cand.to(deter.dtype), update.to(deter.dtype)).view(-1, self.deter)
+        # Per block [reset, candidate, update] (reference flat2group + split).
+        gates = self.gru.grouped(h).view(g, -1, 3, k)
+        bias = self.gru.grouped_bias().view(g, 1, 3, k).to(gates.dtype)
+        reset = torch.sigmoid(gates[:, :, 0] + bias[:, :, 0])
+        cand = tanh(reset * (gates[:, :, 1] + bias[:, :, 1]))
+        update = torch.sigmoid(gates[:, :, 2] + (bias[:, :, 2] + GRU_UPDATE_BIAS))
+        deter = deter.view(-1, g, k)
+        new = torch.lerp(
+            deter, cand.transpose(0, 1).to(deter.dtype), update.transpose(0, 1).to(deter.dtype)
+        )
+        return new.view(-1, self.deter)
 
     def posterior_probs(self, deter: torch.Tensor, token_part: torch.Tensor) -> torch.Tensor:
         x = self.post_deter(deter, token_part)
@@ -258,22 +270,22 @@ class RSSM(nn.Module):
     ):
         """Roll the prior `horizon` steps from (N, D), (N, S, C) with actions = policy(feat).
 
-        Returns feat (N, H+1, D + S*C), the start state first, and actions (N, H, A). Only the
-        prior is used, so imagination cannot read observations, and nothing carries gradient
+        Returns feat (H+1, N, D + S*C), the start state first, and actions (H, N, A), time-major
+        so that every time slice is contiguous and heads fold it into one matmul. Only the prior
+        is used, so imagination cannot read observations, and nothing carries gradient
         (reference: the imagined trajectory is stop-gradient; the actor is re-evaluated on it).
-        The features are written into one preallocated buffer instead of stacked afterwards.
         """
         N, D = deter.shape
         dtype = activation_dtype(deter.device.type)
         deter, stoch = deter.to(dtype), stoch.to(dtype)
-        feat = deter.new_empty(N, horizon + 1, self.feat_dim)
-        feat[:, 0, :D] = deter
-        feat[:, 0, D:] = stoch.flatten(1)
+        feat = deter.new_empty(horizon + 1, N, self.feat_dim)
+        feat[0, :, :D] = deter
+        feat[0, :, D:] = stoch.flatten(1)
         actions = []
         for h in range(horizon):
-            action = policy(feat[:, h])
+            action = policy(feat[h])
             deter, stoch = self._img_step(deter, stoch, action)
-            feat[:, h + 1, :D] = deter
-            feat[:, h + 1, D:] = stoch.flatten(1)
+            feat[h + 1, :, :D] = deter
+            feat[h + 1, :, D:] = stoch.flatten(1)
             actions.append(action)
-        return feat, torch.stack(actions, 1)
+        return feat, torch.stack(actions)

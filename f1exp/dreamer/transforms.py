@@ -73,20 +73,48 @@ class TwoHot:
         self, logits: torch.Tensor, *targets: torch.Tensor, scales: tuple[float, ...] | None = None
     ) -> torch.Tensor:
         """Cross-entropy -sum_i twohot(target)_i log softmax(logits)_i, shape of the target.
-        Several targets for the same logits give the sum of their losses times `scales` (one
-        log-softmax for all of them)."""
-        logp = torch.log_softmax(logits.float(), -1)
-        total = torch.zeros((), device=logits.device)
-        for target, scale in zip(targets, scales or (1.0,) * len(targets), strict=True):
-            below, above, w = self.encode(target.detach().contiguous())
-            lp_below = logp.gather(-1, below.unsqueeze(-1)).squeeze(-1)
-            lp_above = logp.gather(-1, above.unsqueeze(-1)).squeeze(-1)
-            total = total - scale * (w * lp_below + (1 - w) * lp_above)
-        return total
+        Several targets for the same logits give the sum of their losses times `scales`."""
+        scales = scales or (1.0,) * len(targets)
+        if len(scales) != len(targets):
+            raise ValueError(f"{len(targets)} twohot targets but {len(scales)} scales")
+        encoded = [self.encode(t.detach().contiguous()) for t in targets]
+        return TwoHotCrossEntropy.apply(logits, encoded, tuple(scales))
 
     def mean(self, logits: torch.Tensor) -> torch.Tensor:
         """Expected value sum_i softmax(logits)_i bins_i, summed symmetrically around zero."""
-        probs = torch.softmax(logits.float(), -1)
+        probs = torch.softmax(logits, -1, dtype=torch.float32)
         pos = probs[..., self.mid + 1 :]
         neg = probs[..., : self.mid].flip(-1)
         return (pos - neg) @ self.upper
+
+
+class TwoHotCrossEntropy(torch.autograd.Function):
+    """sum_k s_k (logsumexp(l) - w_k l[below_k] - (1 - w_k) l[above_k]), with the gradient
+    sum_k s_k (softmax(l) - twohot_k) written out: one softmax pass and two scatters per target
+    instead of a materialised log-softmax, four gathers and their zero-filled backward buffers."""
+
+    @staticmethod
+    def forward(ctx, logits, encoded, scales):
+        x = logits.float()
+        lse = torch.logsumexp(x, -1)
+        total = torch.zeros_like(lse)
+        for (below, above, w), s in zip(encoded, scales, strict=True):
+            picked = torch.lerp(
+                x.gather(-1, above.unsqueeze(-1)),
+                x.gather(-1, below.unsqueeze(-1)),
+                w.unsqueeze(-1),
+            ).squeeze(-1)
+            total += s * (lse - picked)
+        ctx.save_for_backward(x, lse)
+        ctx.encoded, ctx.scales, ctx.dtype = encoded, scales, logits.dtype
+        return total
+
+    @staticmethod
+    def backward(ctx, grad):
+        x, lse = ctx.saved_tensors
+        grad = grad.float()
+        out = torch.exp(x - lse.unsqueeze(-1)).mul_((sum(ctx.scales) * grad).unsqueeze(-1))
+        for (below, above, w), s in zip(ctx.encoded, ctx.scales, strict=True):
+            out.scatter_add_(-1, below.unsqueeze(-1), (-s * grad * w).unsqueeze(-1))
+            out.scatter_add_(-1, above.unsqueeze(-1), (-s * grad * (1 - w)).unsqueeze(-1))
+        return out.to(ctx.dtype), None, None

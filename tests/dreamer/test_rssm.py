@@ -22,8 +22,8 @@ def test_observe_and_imagine_shapes(space, helpers):
     feat, actions = wm.rssm.imagine(
         deter[:, -1], stoch[:, -1], lambda f: torch.zeros(f.shape[0], 2), H
     )
-    assert feat.shape == (B, H + 1, D + S * C) and actions.shape == (B, H, 2)
-    assert torch.equal(feat[:, 0], wm.rssm.feat(deter[:, -1], stoch[:, -1]))
+    assert feat.shape == (H + 1, B, D + S * C) and actions.shape == (H, B, 2)  # time-major
+    assert torch.equal(feat[0], wm.rssm.feat(deter[:, -1], stoch[:, -1]))
 
 
 def test_imagination_never_reads_observations(space, helpers):

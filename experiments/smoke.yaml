@@ -1,0 +1,34 @@
+# @package _global_
+# A tiny end-to-end run (f1exp-train experiments=smoke): every part of the trainer runs once
+# (prefill, updates, evaluation, checkpoint, TensorBoard) in about a minute on 2 cores.
+defaults:
+  - override /track: oval
+  - override /sim: single_track
+  - override /model: size1m
+
+track:
+  straight_length: 10.0
+trainer:
+  steps: 400
+  num_envs: 2
+  train_ratio: 64
+  train_after: 100
+  prefill:
+    steps: 200
+  log_every: 100
+  eval_every: 200
+  checkpoint_every: 200
+  eval:
+    episodes: 1
+    laps: 1
+env:
+  time_limit: 8.0
+eval:
+  time_limit: 8.0
+agent:
+  replay:
+    batch: 4
+    length: 16
+    capacity: 10000
+  opt:
+    warmup: 10
