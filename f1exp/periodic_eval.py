@@ -50,7 +50,7 @@ class PeriodicEvaluator:
 
     def __call__(self, step: int, logger) -> dict:
         """Run the episodes, log eval/* (the first track untagged, the others by name)."""
-        from f1exp.sim.render import render_trajectory
+        from f1exp.sim.render import render_topdown
 
         summary = {}
         for k, (name, env) in enumerate(self.envs.items()):
@@ -64,7 +64,8 @@ class PeriodicEvaluator:
             if lap_times:
                 logger.scalar(f"{prefix}/lap_time", float(np.mean(lap_times)), step)
             best = max(results, key=lambda r: r.progress)
-            image = render_trajectory(env.track, best.trajectory, best.speeds)
+            path = np.column_stack([best.trajectory, best.speeds])  # coloured by speed
+            image = render_topdown(env.track, None, trajectory=path)
             logger.image(f"{prefix}/trajectory", image, step)
             if k == 0:
                 summary = {

@@ -155,14 +155,11 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
 
 
 def hyperparameters(cfg: DictConfig) -> dict:
-    return {
-        "encoder": str(cfg.encoder.name),
-        "model": str(cfg.model.name),
-        "track": str(cfg.track.get("name", cfg.track._target_)),
-        "sim": str(cfg.sim._target_.rsplit(".", 1)[-1]),
-        "train_ratio": float(cfg.trainer.train_ratio),
-        "seed": int(cfg.seed),
-    }
+    """The group choices (encoder=..., model=...) and main numbers of this run."""
+    choices = HydraConfig.get().runtime.choices if HydraConfig.initialized() else {}
+    out = {g: str(choices.get(g)) for g in ("track", "sim", "reward", "model", "encoder")}
+    out.update(train_ratio=float(cfg.trainer.train_ratio), seed=int(cfg.seed))
+    return out
 
 
 def seed_everything(seed: int) -> None:
