@@ -115,11 +115,12 @@ def main() -> None:
         repeats = args.slow_repeats if name == "size12m" else args.repeats
         for _ in range(args.warmup):
             agent.train_step(batch)
-        times = []
+        times, cpu = [], []
         for _ in range(repeats):
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             agent.train_step(batch)
             times.append(time.perf_counter() - start)
+            cpu.append(time.process_time() - start_cpu)
         times.sort()
         state = agent.initial_state(1)
         obs = {k: torch.rand(1, *s.shape) for k, s in obs_space.spaces.items()}
@@ -134,6 +135,7 @@ def main() -> None:
         med = times[len(times) // 2]
         rows.append(
             (
+                float(np.median(cpu)),
                 name,
                 dict(model),
                 counts,
@@ -153,18 +155,22 @@ def main() -> None:
     )
     head = (
         f"{'preset':8s} {'deter/hid/cls/units':>20s} {'WM':>10s} {'actor':>9s} "
-        f"{'critic':>9s} {'s/update':>9s} {'min':>7s} {'upd/s':>6s} {'n':>3s} "
+        f"{'critic':>9s} {'s/update':>9s} {'min':>7s} {'upd/s':>6s} {'cpu s':>6s} {'n':>3s} "
         f"{'pol ms':>7s} {'p99':>6s}"
     )
     print(head)
     print("-" * len(head))
-    for name, m, c, med, best, n, lmed, lp99 in rows:
+    for cpu_s, name, m, c, med, best, n, lmed, lp99 in rows:
         shape = f"{m['deter']}/{m['hidden']}/{m['classes']}/{m['units']}"
         print(
             f"{name:8s} {shape:>20s} {c['world_model']:>10,} {c['actor']:>9,} "
-            f"{c['critic']:>9,} {med:>9.3f} {best:>7.3f} {1 / med:>6.2f} {n:>3d} "
+            f"{c['critic']:>9,} {med:>9.3f} {best:>7.3f} {1 / med:>6.2f} {cpu_s:>6.3f} {n:>3d} "
             f"{lmed:>7.3f} {lp99:>6.3f}"
         )
+    print(
+        "s/update: wall-clock median, min: fastest; cpu s: process CPU time per update (all "
+        "threads; with --threads 1 the update's cost unaffected by waiting for a busy core)"
+    )
 
 
 if __name__ == "__main__":

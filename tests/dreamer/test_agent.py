@@ -144,19 +144,22 @@ def test_world_model_loss_falls_on_structured_data(space, helpers):
     assert loss < 0.8 * first["loss/world_model"]  # it learned the structure, not the batch
 
 
+# Reference configs.yaml: size1m = rssm {deter 512, hidden 64, classes 4}, units 64;
+# size12m = rssm {deter 2048, hidden 256, classes 16}, units 256; 32 latents, 8 blocks.
+REFERENCE_SIZES = {"size1m": (512, 64, 4, 64), "size12m": (2048, 256, 16, 256)}
+
+
 @pytest.mark.parametrize("preset", ["cpu", "size1m", "size12m"])
 def test_presets_build_with_their_sizes(space, helpers, preset):
     torch.manual_seed(0)
     agent = build_agent(helpers.make_cfg(preset), space, helpers.act_space)
-    total = sum(parameter_counts(agent).values())
-    assert (
-        agent.wm.rssm.deter == {"cpu": None, "size1m": 512, "size12m": 2048}[preset]
-        or preset == "cpu"
-    )
+    rssm, total = agent.wm.rssm, sum(parameter_counts(agent).values())
+    shape = (rssm.deter, rssm.hidden, rssm.classes, agent.ac.actor.out.in_features)
+    assert rssm.stoch == 32 and rssm.blocks == 8
     if preset == "cpu":
-        assert 1_000_000 <= total <= 3_000_000  # the CPU default's brief
-    if preset == "size12m":
-        assert 8_000_000 <= total <= 16_000_000
+        assert 1_000_000 <= total <= 3_000_000  # the CPU default's brief: 1-3 M parameters
+    else:
+        assert shape == REFERENCE_SIZES[preset]
 
 
 def test_bad_config_names_the_key(space, helpers):

@@ -1,0 +1,39 @@
+"""A real learning signal: the world-model loss falls on a fixed batch of recorded env data."""
+
+import numpy as np
+import torch
+
+from f1exp.collect import Collector, prefill_policy
+from f1exp.config import compose
+from f1exp.dreamer import Replay, build_agent
+from f1exp.vector import make_vector_env
+
+
+def test_world_model_loss_falls_on_recorded_driving():
+    torch.set_num_threads(1)
+    torch.manual_seed(0)
+    cfg = compose(
+        [
+            "experiments=smoke",
+            "agent.opt.lr=1e-3",
+            "agent.opt.warmup=0",
+            "agent.replay.batch=4",
+            "agent.replay.length=32",
+        ]
+    )
+    envs = make_vector_env(cfg, 2, "none")
+    agent = build_agent(cfg, envs.single_observation_space, envs.single_action_space, "cpu")
+    replay = Replay.from_config(
+        cfg.agent.replay, envs.single_observation_space, envs.single_action_space, 2, seed=0
+    )
+    collector = Collector(
+        envs, agent, replay, "cpu", prefill_policy(cfg, envs.single_observation_space), seed=0
+    )
+    for _ in range(150):  # FTG with action noise on the oval: 300 recorded env steps
+        collector.step(use_agent=False)
+    envs.close()
+    batch = replay.sample("cpu")
+    losses = [agent.train_step(batch)["loss/world_model"] for _ in range(40)]
+    first, last = np.mean(losses[:3]), np.mean(losses[-3:])
+    assert np.all(np.isfinite(losses))
+    assert last < 0.7 * first, f"world-model loss did not fall: {first:.3f} -> {last:.3f}"
