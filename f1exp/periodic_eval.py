@@ -54,7 +54,9 @@ class PeriodicEvaluator:
 
         summary = {}
         for k, (name, env) in enumerate(self.envs.items()):
-            results = [run_episode(env, self.policy, seed=self.seed + i) for i in range(self.episodes)]
+            results = [
+                run_episode(env, self.policy, seed=self.seed + i) for i in range(self.episodes)
+            ]
             prefix = "eval" if k == 0 else f"eval_{name}"
             progress = float(np.mean([r.progress for r in results]))
             collision_rate = float(np.mean([r.collision for r in results]))

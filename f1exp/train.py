@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 
 import hydra
-import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
@@ -42,9 +41,9 @@ def configure_torch(cfg: DictConfig):
 def train(cfg: DictConfig, run_dir: Path) -> dict:
     torch, device = configure_torch(cfg)
     from f1exp.checkpoint import check_compatible, load_checkpoint, save_checkpoint
+    from f1exp.collect import Collector, prefill_policy
     from f1exp.dreamer import Ratio, Replay, build_agent, parameter_counts
     from f1exp.logging import Logger
-    from f1exp.collect import Collector, prefill_policy
     from f1exp.periodic_eval import PeriodicEvaluator
     from f1exp.vector import make_vector_env
 
@@ -165,8 +164,8 @@ def hyperparameters(cfg: DictConfig) -> dict:
 def seed_everything(seed: int) -> None:
     import torch
 
+    # numpy randomness is drawn from explicit Generators (envs, replay, prefill), seeded there.
     random.seed(seed)
-    np.random.seed(seed)
     torch.manual_seed(seed)
 
 
@@ -175,7 +174,6 @@ def rng_state() -> dict:
 
     return {
         "python": random.getstate(),
-        "numpy": np.random.get_state(),
         "torch": torch.get_rng_state(),
     }
 
@@ -184,7 +182,6 @@ def restore_rng(state: dict) -> None:
     import torch
 
     random.setstate(state["python"])
-    np.random.set_state(state["numpy"])
     torch.set_rng_state(state["torch"])
 
 

@@ -30,6 +30,10 @@ horizon: 333            # discount gamma = 1 - 1 / horizon = 0.997
 contdisc: true          # fold gamma into the continue target (reference), else discount returns
 lam: 0.95               # lambda of the lambda-returns
 actent: 3.0e-4          # entropy bonus of the actor
+# reinforce: the current reference (REINFORCE for every action type); backprop: the gradient of
+# the imagined return through the frozen world model (DreamerV3's first release for continuous
+# actions, DreamerV1/V2), far lower variance, and what learns within a CPU budget here.
+actor_grad: backprop
 slowreg: 1.0            # critic regulariser towards the slow critic's prediction
 slowtar: false          # reference: returns bootstrap from the fast critic; true = slow critic
 slow_critic: {rate: 0.02, every: 1}

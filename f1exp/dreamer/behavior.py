@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 
 import torch
@@ -138,15 +139,16 @@ class ActorCritic(nn.Module):
         self.cfg = agent
         self.gamma = 1.0 - 1.0 / agent.horizon
 
-    def imagine(self, wm, deter: torch.Tensor, stoch: torch.Tensor):
+    def imagine(self, wm, deter: torch.Tensor, stoch: torch.Tensor, grad: bool = False):
         """Imagined rollouts from (N, D), (N, S, C) starts with actions sampled from the actor:
-        feat (H+1, N, F) and actions (H, N, A), time-major, both without gradient."""
+        feat (H+1, N, F) and actions (H, N, A), time-major; with `grad` the samples are
+        reparameterised and the states differentiable in them (dynamics backpropagation)."""
 
         def policy(feat: torch.Tensor) -> torch.Tensor:
             mean, std = self.actor.dist(feat)
             return mean + std * torch.randn_like(mean)
 
-        return wm.rssm.imagine(deter, stoch, policy, self.cfg.imag_length)
+        return wm.rssm.imagine(deter, stoch, policy, self.cfg.imag_length, grad=grad)
 
     def loss(self, wm, deter: torch.Tensor, stoch: torch.Tensor, feat: torch.Tensor, batch):
         """Scaled actor + critic (+ replayed-value) loss, metrics and the new return statistics
@@ -158,36 +160,54 @@ class ActorCritic(nn.Module):
             deter[:, -K:].reshape(B * K, -1).detach(),
             stoch[:, -K:].reshape(B * K, *stoch.shape[2:]).detach(),
         )
+        if cfg.actor_grad not in ("reinforce", "backprop"):
+            raise ValueError(
+                f"agent.actor_grad must be reinforce or backprop, got {cfg.actor_grad}"
+            )
+        backprop = cfg.actor_grad == "backprop"
         # Time-major from here: (H+1, N, ...) over the imagined states, (H, N, ...) over steps.
-        img_feat, actions = self.imagine(wm, *starts)
+        # With backprop the world model and critic are frozen while the actor's loss flows
+        # through them into the actions (DreamerV1/V2, and DreamerV3's first release for
+        # continuous actions, `actor_grad_cont: backprop`); nothing else trains on that path.
+        with _frozen(wm, self.critic) if backprop else contextlib.nullcontext():
+            img_feat, actions = self.imagine(wm, *starts, grad=backprop)
+            with torch.set_grad_enabled(backprop and torch.is_grad_enabled()):
+                # Rewards of the start states and the slow critic's value of the last state are
+                # never used (lambda-returns read r_1..r_H; the regulariser covers states 0..H-1).
+                rew = wm.reward_mean(img_feat[1:])
+                con = wm.continue_prob(img_feat)
+                val_grad = twohot.mean(self.critic(img_feat)) if backprop else None
+        img_feat_sg = img_feat.detach()
+        con = con.detach()
         H = actions.shape[0]
-        mean, std = self.actor.dist(img_feat[:-1])
+        mean, std = self.actor.dist(img_feat_sg[:-1])
         with torch.no_grad():
-            # Rewards of the start states and the slow critic's value of the last state are
-            # never used (lambda-returns read r_1..r_H; the regulariser covers states 0..H-1).
-            rew = wm.reward_mean(img_feat[1:])
-            con = wm.continue_prob(img_feat)
-            slow = twohot.mean(self.critic.slow(img_feat if cfg.slowtar else img_feat[:-1]))
-        val_logits = self.critic(img_feat)
+            slow = twohot.mean(self.critic.slow(img_feat_sg if cfg.slowtar else img_feat_sg[:-1]))
+        val_logits = self.critic(img_feat_sg)
         val = twohot.mean(val_logits.detach())
         tarval = slow if cfg.slowtar else val
         disc = 1.0 if cfg.contdisc else self.gamma
         weight = torch.cumprod(disc * con, 0) / disc
-        ret = lambda_return(  # batch-major (N, H), as the replayed-value loss needs it
+        ret_g = lambda_return(  # batch-major (N, H), as the replayed-value loss needs it
             F.pad(rew, (0, 0, 1, 0)).t(),
-            tarval.t(),
+            (val_grad if backprop else tarval).t(),
             1.0 - con.t(),
             torch.zeros_like(con.t()),
             disc,
             cfg.lam,
         )
+        ret = ret_g.detach()
         ret_t = ret.t()
         stats = self.retnorm.candidate(ret)
-        adv = (ret_t - tarval[:-1]) / self.retnorm.scale(stats)
-        logpi = normal_logp(actions, mean, std)
         ent = normal_entropy(std)
         w = weight[:-1]
-        policy_loss = (w * -(logpi * adv + cfg.actent * ent)).mean()
+        if backprop:  # maximise the differentiable return itself, eq. (11) of DreamerV2
+            adv = (ret_g.t() - tarval[:-1]) / self.retnorm.scale(stats)
+            policy_loss = (w * -(adv + cfg.actent * ent)).mean()
+        else:  # REINFORCE with the advantage as a fixed weight
+            adv = (ret_t - tarval[:-1]) / self.retnorm.scale(stats)
+            logpi = normal_logp(actions.detach(), mean, std)
+            policy_loss = (w * -(logpi * adv + cfg.actent * ent)).mean()
         value_loss = (
             w * twohot.loss(val_logits[:-1], ret_t, slow[:H], scales=(1.0, cfg.slowreg))
         ).mean()
@@ -202,7 +222,7 @@ class ActorCritic(nn.Module):
             "imag/reward": rew.mean(),
             "imag/continue": con.mean(),
             "imag/value": val.mean(),
-            "imag/adv_mag": adv.abs().mean(),
+            "imag/adv_mag": adv.detach().abs().mean(),
             "imag/weight": weight.mean(),
         }
         if cfg.repval_loss:
@@ -228,3 +248,16 @@ class ActorCritic(nn.Module):
         weight = 1.0 - last[:, :-1]
         loss = twohot.loss(logits[:, :-1], ret, slow[:, :-1], scales=(1.0, cfg.slowreg))
         return (weight * loss).mean()
+
+
+@contextlib.contextmanager
+def _frozen(*modules: nn.Module):
+    """Parameters of `modules` take no gradient inside the block (gradient still flows through)."""
+    params = [p for m in modules for p in m.parameters() if p.requires_grad]
+    for p in params:
+        p.requires_grad_(False)
+    try:
+        yield
+    finally:
+        for p in params:
+            p.requires_grad_(True)

@@ -116,6 +116,7 @@ class AgentCfg:
     contdisc: bool = MISSING
     lam: float = MISSING
     actent: float = MISSING
+    actor_grad: str = MISSING
     slowreg: float = MISSING
     slowtar: bool = MISSING
     slow_critic: SlowCfg = field(default_factory=SlowCfg)

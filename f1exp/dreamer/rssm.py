@@ -260,32 +260,32 @@ class RSSM(nn.Module):
         deter = self.core(deter, stoch, self.embed_action(action))
         return deter, sample_onehot(self.prior_probs(deter)).to(deter.dtype)
 
-    @torch.no_grad()
     def imagine(
         self,
         deter: torch.Tensor,
         stoch: torch.Tensor,
         policy: Callable[[torch.Tensor], torch.Tensor],
         horizon: int,
+        grad: bool = False,
     ):
         """Roll the prior `horizon` steps from (N, D), (N, S, C) with actions = policy(feat).
 
         Returns feat (H+1, N, D + S*C), the start state first, and actions (H, N, A), time-major
         so that every time slice is contiguous and heads fold it into one matmul. Only the prior
-        is used, so imagination cannot read observations, and nothing carries gradient
-        (reference: the imagined trajectory is stop-gradient; the actor is re-evaluated on it).
+        is used, so imagination cannot read observations. Without `grad` nothing carries
+        gradient (reference: the imagined trajectory is stop-gradient; the actor is re-evaluated
+        on it); with `grad` the states are differentiable in the actions, for the actor's
+        dynamics-backpropagation gradient (agent.actor_grad=backprop).
         """
-        N, D = deter.shape
-        dtype = activation_dtype(deter.device.type)
-        deter, stoch = deter.to(dtype), stoch.to(dtype)
-        feat = deter.new_empty(horizon + 1, N, self.feat_dim)
-        feat[0, :, :D] = deter
-        feat[0, :, D:] = stoch.flatten(1)
-        actions = []
-        for h in range(horizon):
-            action = policy(feat[h])
-            deter, stoch = self._img_step(deter, stoch, action)
-            feat[h + 1, :, :D] = deter
-            feat[h + 1, :, D:] = stoch.flatten(1)
-            actions.append(action)
-        return feat, torch.stack(actions)
+        with torch.set_grad_enabled(grad and torch.is_grad_enabled()):
+            N, D = deter.shape
+            dtype = activation_dtype(deter.device.type)
+            deter, stoch = deter.to(dtype), stoch.to(dtype)
+            feats = [torch.cat([deter, stoch.flatten(1)], -1)]
+            actions = []
+            for _ in range(horizon):
+                action = policy(feats[-1])
+                deter, stoch = self._img_step(deter, stoch, action)
+                feats.append(torch.cat([deter, stoch.flatten(1)], -1))
+                actions.append(action)
+            return torch.stack(feats), torch.stack(actions)

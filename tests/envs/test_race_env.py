@@ -42,9 +42,23 @@ def test_reset_pose_is_exact_and_info_contract(env):
     assert obs["lidar"].shape == (env.lidar.beams // env.downsample,)
 
 
-def test_default_start_is_on_the_centerline_at_s0(env):
-    _, info = env.reset(seed=0)
-    np.testing.assert_allclose(info["pose"], env.track.pose_at(0.0), atol=1e-9)
+def test_fixed_start_is_on_the_centerline_at_s0():
+    e = f1exp.make_env(*OVAL, "env.start.mode=fixed")
+    _, info = e.reset(seed=0)
+    np.testing.assert_allclose(info["pose"], e.track.pose_at(0.0), atol=1e-9)
+    e.close()
+
+
+def test_random_start_is_on_the_centerline_facing_along_it(env):
+    starts = []
+    for seed in range(5):
+        _, info = env.reset(seed=seed)
+        s, lateral, heading = env.track.project(info["pose"][:2])
+        assert (
+            abs(lateral) < 1e-6 and abs(np.angle(np.exp(1j * (info["pose"][2] - heading)))) < 1e-6
+        )
+        starts.append(s)
+    assert np.ptp(starts) > 0.1 * env.track.length
 
 
 def test_actions_are_denormalised_in_step(env):

@@ -1,0 +1,48 @@
+"""The actor's two gradient estimators: what each loss trains."""
+
+import pytest
+import torch
+
+from f1exp.dreamer import build_agent
+
+
+def actor_loss_grads(space, helpers, actor_grad):
+    cfg = helpers.make_cfg(actor_grad=actor_grad)
+    agent = build_agent(cfg, space, helpers.act_space, "cpu")
+    batch = agent._to_device(helpers.random_batch(space, 2, 8))
+    _, _, (deter, stoch, feat) = agent.wm.loss(batch)
+    loss, _, _ = agent.ac.loss(agent.wm, deter.detach(), stoch.detach(), feat.detach(), batch)
+    loss.backward()
+    return agent
+
+
+@pytest.mark.parametrize("actor_grad", ["backprop", "reinforce"])
+def test_actor_critic_loss_trains_actor_and_critic_but_never_the_world_model(
+    space, helpers, actor_grad
+):
+    agent = actor_loss_grads(space, helpers, actor_grad)
+    actor = [p.grad for p in agent.ac.actor.parameters()]
+    assert any(g is not None and g.abs().sum() > 0 for g in actor)
+    # repval_grad trains the representation only through the replayed feat, detached here.
+    for name, p in agent.wm.named_parameters():
+        assert p.grad is None or p.grad.abs().sum() == 0, name
+    # The world model's parameters are trainable again after the frozen imagination.
+    assert all(p.requires_grad for p in agent.wm.parameters())
+
+
+def test_backprop_gradient_reaches_the_actor_through_the_dynamics(space, helpers):
+    cfg = helpers.make_cfg(actor_grad="backprop")
+    agent = build_agent(cfg, space, helpers.act_space, "cpu")
+    with torch.no_grad():  # the reward head's output layer starts at zero: give it a slope
+        for p in agent.wm.reward.parameters():
+            p.normal_(0.0, 0.1)
+    batch = agent._to_device(helpers.random_batch(space, 2, 8))
+    _, _, (deter, stoch, _) = agent.wm.loss(batch)
+    start = deter[:, 0].detach(), stoch[:, 0].detach()
+    img_feat, _ = agent.ac.imagine(agent.wm, *start, grad=True)
+    reward = agent.wm.reward_mean(img_feat[1:]).sum()
+    grads = torch.autograd.grad(reward, list(agent.ac.actor.parameters()), allow_unused=True)
+    assert any(g is not None and g.abs().sum() > 0 for g in grads)
+    # Without it the imagined states carry no gradient at all (the reference's stop-gradient).
+    img_feat, _ = agent.ac.imagine(agent.wm, *start, grad=False)
+    assert not img_feat.requires_grad

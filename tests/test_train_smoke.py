@@ -1,0 +1,114 @@
+"""The trainer end to end in real subprocesses: TensorBoard tags, checkpoint, resume, SIGKILL."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+REQUIRED_TAGS = {
+    "episode/return",
+    "episode/length",
+    "episode/progress",
+    "loss/world_model",
+    "loss/actor",
+    "loss/critic",
+    "world_model/kl",
+    "perf/env_steps_per_s",
+    "perf/updates_per_s",
+    "eval/progress",
+    "eval/collision_rate",
+}
+
+
+def train_cmd(run_dir, *overrides):
+    return [
+        sys.executable,
+        "-m",
+        "f1exp.train",
+        "experiments=smoke",
+        f"hydra.run.dir={run_dir}",
+        *overrides,
+    ]
+
+
+def scalars(run_dir):
+    acc = EventAccumulator(str(run_dir / "tb"), size_guidance={"scalars": 0, "images": 0})
+    acc.Reload()
+    return acc
+
+
+def run(cmd, timeout=600):
+    env = {**os.environ, "OMP_NUM_THREADS": "2"}
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+    assert done.returncode == 0, done.stderr[-4000:]
+    return done
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    run_dir = tmp_path_factory.mktemp("smoke")
+    run(train_cmd(run_dir))
+    return run_dir
+
+
+def test_smoke_writes_required_tensorboard_tags_and_checkpoint(smoke_run):
+    acc = scalars(smoke_run)
+    tags = set(acc.Tags()["scalars"])
+    assert REQUIRED_TAGS <= tags, f"missing {REQUIRED_TAGS - tags}"
+    assert "eval/trajectory" in acc.Tags()["images"]
+    assert "config" in " ".join(acc.Tags()["tensors"])  # the composed config as text
+    steps = [e.step for e in acc.Scalars("perf/env_steps_per_s")]
+    assert steps == sorted(steps) and steps[-1] <= 400
+    assert (smoke_run / "checkpoint.pt").stat().st_size > 0
+
+
+def test_resume_continues_step_counter_and_curves(smoke_run):
+    before = max(e.step for e in scalars(smoke_run).Scalars("perf/env_steps_per_s"))
+    run([sys.executable, "-m", "f1exp.train", f"resume={smoke_run}", "trainer.steps=600"])
+    acc = scalars(smoke_run)
+    steps = [e.step for e in acc.Scalars("perf/env_steps_per_s")]
+    assert max(steps) > before and max(steps) <= 600
+    assert len(steps) == len(set(steps))  # no step logged twice: the curve continues
+
+
+def test_sigkilled_run_resumes_from_its_last_checkpoint(tmp_path):
+    run_dir = tmp_path / "killed"
+    proc = subprocess.Popen(
+        train_cmd(run_dir, "trainer.steps=100000", "trainer.checkpoint_every=100"),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    ckpt = run_dir / "checkpoint.pt"
+    deadline = time.time() + 300
+    while not ckpt.exists() and time.time() < deadline:
+        time.sleep(0.5)
+    assert ckpt.exists(), "no checkpoint written"
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    import torch
+
+    saved_step = torch.load(ckpt, weights_only=False)["counters"]["step"]
+    run(
+        [
+            sys.executable,
+            "-m",
+            "f1exp.train",
+            f"resume={run_dir}",
+            f"trainer.steps={saved_step + 100}",
+        ]
+    )
+    resumed = torch.load(ckpt, weights_only=False)["counters"]["step"]
+    assert resumed >= saved_step + 100
+
+
+def test_corrupt_checkpoint_gives_a_clear_error(tmp_path):
+    (tmp_path / "checkpoint.pt").write_bytes(b"not a checkpoint")
+    cmd = [sys.executable, "-m", "f1exp.train", f"resume={tmp_path}"]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert done.returncode != 0
+    assert "corrupt" in done.stderr and "checkpoint.pt" in done.stderr
