@@ -7,3 +7,4 @@ units: 64
 enc_units: 256
 dec_units: 256
 blocks: 8
+cnn_depth: 4     # LiDAR image CNNs: channels = cnn_depth x encoder.cnn.mults (reference size1m depth)

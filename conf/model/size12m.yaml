@@ -7,3 +7,4 @@ units: 256
 enc_units: 256
 dec_units: 256
 blocks: 8
+cnn_depth: 16    # LiDAR image CNNs: channels = cnn_depth x encoder.cnn.mults (reference depth)

@@ -7,3 +7,4 @@ units: 64       # reward, continue, actor and critic MLPs
 enc_units: 64   # encoder MLP (the reference uses units for every MLP)
 dec_units: 64   # decoder MLP
 blocks: 8       # block-diagonal GRU blocks
+cnn_depth: 4    # LiDAR image CNNs: channels = cnn_depth x encoder.cnn.mults (reference depth)

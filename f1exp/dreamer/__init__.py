@@ -3,6 +3,7 @@
 Trainer API
 -----------
     agent = build_agent(cfg, obs_space, act_space, device)   # cfg has agent / model / encoder
+                                                              # (+ env.lidar for image encoders)
     print(param_summary(agent))                               # world model / actor / critic
     state = agent.initial_state(num_envs)
     action, state = agent.policy(obs, state, is_first, explore=True)
@@ -29,12 +30,18 @@ Trainer API
   (updates skipped because the loss or a gradient was not finite; weights are then untouched),
   train/updates, train/step_seconds.
 
+Encoders (`encoder=` group): mlp (encoders.py) and the LiDAR image encoders cnn_polar, cnn_bev,
+conv1d (lidar_encoders.py: the scan rasterised in torch by lidar_images.py, a DreamerV3 CNN from
+cnn.py); their configs read ${env.lidar} and ${model.cnn_depth}, and their `decoder` node picks
+the reconstruction (decoders.build_decoder: the scan by the MLP decoder, or the image).
+
 Replay (f1exp.dreamer.replay): `Replay.from_config(cfg.agent.replay, obs_space, act_space,
 num_envs)`, `replay.add(step)` with every batch field above shaped (num_envs, ...),
 `replay.sample(device)` -> a batch for train_step; `Ratio(train_ratio, B * T)(env_steps)` ->
 updates due now. Both have state_dict() / load_state_dict() for checkpoints.
 """
 
+from . import lidar_encoders  # noqa: F401  (registers encoder=cnn_polar | cnn_bev | conv1d)
 from .agent import DreamerAgent, PolicyState, build_agent, param_summary, parameter_counts
 from .replay import Ratio, Replay
 

@@ -140,6 +140,10 @@ class ModelCfg:
     enc_units: int = MISSING
     dec_units: int = MISSING
     blocks: int = MISSING
+    # Channels of the first conv stage of the LiDAR image encoders, which read it as
+    # ${model.cnn_depth} (conf/encoder/cnn_*.yaml). Every preset sets it; it may be absent
+    # (None) only in configs saved before it existed, whose checkpoints must still load.
+    cnn_depth: int | None = None
 
 
 # Keys Hydra may add to a group node that are not hyperparameters.

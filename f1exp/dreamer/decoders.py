@@ -1,5 +1,6 @@
 """Vector decoder: the model state predicts symlog(observation) of each key, trained by
-squared error summed over that key's dimensions (reference `symlog_mse` output)."""
+squared error summed over that key's dimensions (reference `symlog_mse` output).
+`build_decoder` picks it or the LiDAR image decoder from the encoder config's `decoder` node."""
 
 from __future__ import annotations
 
@@ -50,3 +51,45 @@ class MLPDecoder(nn.Module):
     def observation(preds: Mapping[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         """Predicted observations in their own units (for reports / open-loop videos)."""
         return {k: symexp(v) for k, v in preds.items()}
+
+
+DECODER_TARGETS = ("scan", "image")
+
+
+def build_decoder(
+    spec: Mapping | None,
+    encoder: nn.Module,
+    feat_dim: int,
+    obs_space: gym.spaces.Dict,
+    units: int,
+    layers: int,
+    norm: str,
+    act: str,
+    eps: float,
+    outscale: float,
+) -> nn.Module:
+    """The reconstruction the encoder config's `decoder` node asks for:
+    - absent (encoder=mlp and configs written before the node existed) or `target: scan`: the
+      MLP decoder of every 1-D key, the scan included (symlog MSE);
+    - `target: image` (LiDAR image encoders): the encoder's raster of the scan through a
+      transposed-conv decoder, `image_loss: bce | mse` (lidar_decoders.py)."""
+    target = "scan" if spec is None else spec.get("target")
+    if target not in DECODER_TARGETS:
+        raise ValueError(f"encoder.decoder.target = {target!r}: use one of {DECODER_TARGETS}")
+    common = dict(norm=norm, act=act, eps=eps, outscale=outscale)
+    if target == "scan":
+        return MLPDecoder(feat_dim, obs_space, units, layers, **common)
+    # Imported here: lidar_decoders builds on MLPDecoder above.
+    from .lidar_decoders import LidarImageDecoder
+    from .lidar_encoders import LidarImageEncoder
+
+    if not isinstance(encoder, LidarImageEncoder):
+        raise ValueError(
+            f"encoder.decoder.target = image needs a LiDAR image encoder (cnn_polar, cnn_bev, "
+            f"conv1d), got {type(encoder).__name__}"
+        )
+    if "image_loss" not in spec:
+        raise KeyError("encoder.decoder.image_loss is missing (bce | mse)")
+    return LidarImageDecoder(
+        feat_dim, obs_space, encoder, spec["image_loss"], units, layers, **common
+    )

@@ -3,8 +3,9 @@
 An encoder maps the observation dict, each key shaped (N, *shape), to tokens (N, out_dim) that
 the RSSM posterior reads. New encoders (e.g. a CNN over a polar or bird's-eye image rasterised
 from the "lidar" key) subclass `Encoder`, decorate themselves with `@register_encoder("name")`,
-and are chosen with `encoder=name`; every key of the encoder's config node except `name` is
-passed to the constructor as a keyword argument.
+and are chosen with `encoder=name`; every key of the encoder's config node except `name` and
+`decoder` is passed to the constructor as a keyword argument. The LiDAR image encoders live in
+lidar_encoders.py (registered when f1exp.dreamer is imported).
 """
 
 from __future__ import annotations
@@ -98,7 +99,8 @@ class MLPEncoder(Encoder):
 def build_encoder(
     cfg: Mapping, obs_space: gym.spaces.Dict, units: int, norm: str, act: str, eps: float
 ) -> Encoder:
-    params = {k: v for k, v in dict(cfg).items() if k != "name"}
+    # `decoder` (the reconstruction target) is read by the world model: decoders.build_decoder.
+    params = {k: v for k, v in dict(cfg).items() if k not in ("name", "decoder")}
     name = cfg.get("name")
     if name not in ENCODERS:
         raise KeyError(f"encoder.name {name!r} is not registered; known: {sorted(ENCODERS)}")

@@ -19,7 +19,7 @@ import torch
 from torch import nn
 
 from .config import AgentCfg, ModelCfg
-from .decoders import MLPDecoder
+from .decoders import build_decoder
 from .distributions import binary_nll, categorical_entropy, categorical_kl
 from .encoders import build_encoder
 from .nets import MLP, Linear
@@ -87,7 +87,9 @@ class WorldModel(nn.Module):
             **common,
         )
         feat = self.rssm.feat_dim
-        self.decoder = MLPDecoder(
+        self.decoder = build_decoder(
+            encoder.get("decoder"),
+            self.encoder,
             feat,
             obs_space,
             model.dec_units,
