@@ -25,7 +25,8 @@ actor: {layers: 3, outscale: 0.01, minstd: 0.1, maxstd: 1.0}
 critic: {layers: 3, outscale: 0.0}
 loss_scales: {rec: 1.0, rew: 1.0, con: 1.0, dyn: 1.0, rep: 0.1, policy: 1.0, value: 1.0, repval: 0.3}
 imag_length: 15         # imagination horizon
-imag_last: 0            # imagine from the last K posterior steps of each sequence (0 = all T)
+imag_last: 32           # imagine from the last K posterior steps of each sequence (0 = all T,
+                        # the reference); 32 halves the actor-critic cost on CPU
 horizon: 333            # discount gamma = 1 - 1 / horizon = 0.997
 contdisc: true          # fold gamma into the continue target (reference), else discount returns
 lam: 0.95               # lambda of the lambda-returns
@@ -42,11 +43,11 @@ reward_grad: true       # reward loss trains the representation
 repval_loss: true       # critic also regresses the lambda-returns of the replayed sequences
 repval_grad: true       # ... and that loss trains the representation
 opt:
-  lr: 4.0e-5
+  lr: 1.0e-4            # reference 4e-5; 1e-4 learns within the CPU budget (README)
   eps: 1.0e-20
   beta1: 0.9            # momentum
   beta2: 0.999          # RMS
-  warmup: 1000          # updates of linear learning-rate warm-up from 0
+  warmup: 300           # updates of linear learning-rate warm-up from 0 (reference 1000)
   clip: agc             # agc (adaptive, per parameter) | global_norm | none
   agc: 0.3              # AGC: each tensor's gradient norm <= agc x max(agc_pmin, its norm)
   agc_pmin: 1.0e-3

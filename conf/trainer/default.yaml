@@ -7,7 +7,7 @@ num_envs: 4
 workers: none            # none: envs in this process; process: one worker process per env
 worker_timeout: 60.0     # s a worker may take for one step or reset before it counts as hung
 torch_threads: auto      # auto = every core this process may use
-train_ratio: 256         # replayed steps per env step (updates per env step = ratio / (B x T))
+train_ratio: 48          # replayed steps per env step (updates per env step = ratio / (B x T))
 train_after: 2000        # replayed steps needed before the first update
 prefill:
   steps: 5000            # env steps driven by the prefill policy before the agent acts
