@@ -53,15 +53,18 @@ def load_checkpoint(path: Path, map_location: str = "cpu") -> dict[str, Any]:
     return payload
 
 
-def check_compatible(saved_cfg, cfg, path: Path, keys=("model", "encoder", "env.lidar")) -> None:
-    """Refuse a checkpoint whose network shapes or observations differ from the config's."""
+def check_compatible(saved_cfg, cfg, path: Path, keys) -> None:
+    """Refuse a checkpoint whose config differs from `cfg` at any of `keys` (e.g. env.lidar)."""
     from omegaconf import OmegaConf
 
+    def plain(node):
+        if OmegaConf.is_config(node):
+            return OmegaConf.to_container(node, resolve=True)
+        return node
+
     for key in keys:
-        a = OmegaConf.select(saved_cfg, key)
-        b = OmegaConf.select(cfg, key)
-        a = OmegaConf.to_container(a, resolve=True) if a is not None else None
-        b = OmegaConf.to_container(b, resolve=True) if b is not None else None
+        a = plain(OmegaConf.select(saved_cfg, key))
+        b = plain(OmegaConf.select(cfg, key))
         if a != b:
             raise CheckpointError(
                 f"checkpoint {path} was trained with {key}={a}, but the config has {key}={b}"

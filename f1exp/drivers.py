@@ -25,5 +25,7 @@ def build_policy(cfg: DictConfig, observation_space, device: str = "cpu") -> Pol
             raise ValueError("agent=dreamer needs checkpoint=PATH (a file written by f1exp-train)")
         from f1exp.dreamer.policy import DreamerPolicy
 
-        return DreamerPolicy.from_checkpoint(cfg.checkpoint, observation_space, device=device)
+        return DreamerPolicy.from_checkpoint(
+            cfg.checkpoint, observation_space, device=device, cfg=cfg
+        )
     raise ValueError(f"agent.name must be 'ftg' or 'dreamer', got {name!r}")

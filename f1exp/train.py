@@ -40,25 +40,23 @@ def configure_torch(cfg: DictConfig):
 
 def train(cfg: DictConfig, run_dir: Path) -> dict:
     torch, device = configure_torch(cfg)
-    from f1exp.checkpoint import check_compatible, load_checkpoint, save_checkpoint
+    from f1exp.checkpoint import load_checkpoint, save_checkpoint
     from f1exp.collect import Collector, prefill_policy
     from f1exp.dreamer import Ratio, Replay, build_agent, parameter_counts
     from f1exp.logging import Logger
     from f1exp.periodic_eval import PeriodicEvaluator
     from f1exp.vector import make_vector_env
 
-    t = cfg.trainer
     saved = None
     if cfg.resume is not None:
         saved = load_checkpoint(Path(cfg.resume) / "checkpoint.pt")
-        saved_cfg = OmegaConf.create(saved["config"])
-        check_compatible(saved_cfg, cfg, Path(cfg.resume))
-        steps_goal = int(t.steps)
-        cfg = saved_cfg
-        cfg.trainer.steps = steps_goal  # the one setting a resume may change: how far to go
+        cfg = resumed_config(cfg, OmegaConf.create(saved["config"]))
+    t = cfg.trainer
     seed_everything(int(cfg.seed))
 
-    envs = make_vector_env(cfg, int(t.num_envs), str(t.workers))
+    train_env_cfg = cfg.copy()
+    train_env_cfg.env.start.mode = t.start_mode
+    envs = make_vector_env(train_env_cfg, int(t.num_envs), str(t.workers))
     obs_space = envs.single_observation_space
     act_space = envs.single_action_space
     agent = build_agent(cfg, obs_space, act_space, device)
@@ -151,6 +149,19 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         envs.close()
     log.info("done: %d env steps, %d updates, %d episodes -> %s", step, updates, episodes, run_dir)
     return {"step": step, "updates": updates, "first_lap_step": first_lap_step, **final}
+
+
+def resumed_config(cfg: DictConfig, saved_cfg: DictConfig) -> DictConfig:
+    """A resumed run continues with the config it was trained with; of the command line's
+    overrides only trainer.steps (how far to go) applies, the others are ignored, loudly."""
+    overrides = HydraConfig.get().overrides.task if HydraConfig.initialized() else []
+    ignored = [o for o in overrides if not o.startswith(("resume=", "trainer.steps=", "hydra."))]
+    if ignored:
+        log.warning("resume: using the run's saved config; ignoring overrides %s", ignored)
+    if any(o.startswith("trainer.steps=") for o in overrides):
+        saved_cfg.trainer.steps = cfg.trainer.steps
+    saved_cfg.resume = cfg.resume
+    return saved_cfg
 
 
 def hyperparameters(cfg: DictConfig) -> dict:

@@ -66,6 +66,19 @@ def test_smoke_writes_required_tensorboard_tags_and_checkpoint(smoke_run):
     assert (smoke_run / "checkpoint.pt").stat().st_size > 0
 
 
+def test_trained_agent_evaluates_and_refuses_other_observations(smoke_run, tmp_path):
+    import json
+
+    base = [sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke"]
+    ckpt = f"checkpoint={smoke_run / 'checkpoint.pt'}"
+    run([*base, ckpt, "eval.episodes=1", f"hydra.run.dir={tmp_path / 'ok'}"])
+    results = json.loads((tmp_path / "ok" / "results.json").read_text())
+    assert len(results["episodes"]) == 1 and results["episodes"][0]["steps"] > 0
+    bad = [*base, ckpt, "env.lidar.downsample=20", f"hydra.run.dir={tmp_path / 'bad'}"]
+    done = subprocess.run(bad, capture_output=True, text=True, timeout=300)
+    assert done.returncode != 0 and "env.lidar.downsample" in done.stderr
+
+
 def test_resume_continues_step_counter_and_curves(smoke_run):
     before = max(e.step for e in scalars(smoke_run).Scalars("perf/env_steps_per_s"))
     run([sys.executable, "-m", "f1exp.train", f"resume={smoke_run}", "trainer.steps=600"])

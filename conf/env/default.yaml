@@ -13,7 +13,7 @@ action:
   v_max: 5.0                    # m/s at a1 = +1
 speed_scale: 5.0       # m/s: observation speed = speed / speed_scale
 start:
-  mode: random         # random: uniform s along the track every reset; fixed: at start.s
+  mode: fixed          # fixed: at start.s; random: uniform s along the track every reset
   s: 0.0               # m along the centerline
   lateral: 0.0         # m, > 0 = left of the centerline
   speed: 0.0           # m/s at reset

@@ -4,6 +4,7 @@ defaults:
 # The shared trainer (f1exp/train.py). Counts are env steps unless they say updates.
 steps: 100000
 num_envs: 4
+start_mode: random       # env.start.mode of the training envs (evaluation starts as eval.start says)
 workers: none            # none: envs in this process; process: one worker process per env
 worker_timeout: 60.0     # s a worker may take for one step or reset before it counts as hung
 torch_threads: auto      # auto = every core this process may use

@@ -38,17 +38,23 @@ class DreamerPolicy(Policy):
         return action[0].detach().cpu().numpy().astype(np.float32)
 
     @classmethod
-    def from_checkpoint(cls, path, observation_space, device="cpu") -> DreamerPolicy:
-        """Load an agent saved by f1exp-train (the checkpoint carries its own config)."""
+    def from_checkpoint(cls, path, observation_space, device="cpu", cfg=None) -> DreamerPolicy:
+        """Load an agent saved by f1exp-train (the checkpoint carries its own config). With the
+        config it will drive under (`cfg`), refuse one trained on other observations/actions."""
         import gymnasium as gym
         import torch
         from omegaconf import OmegaConf
 
-        from f1exp.checkpoint import CheckpointError, load_checkpoint
+        from f1exp.checkpoint import CheckpointError, check_compatible, load_checkpoint
         from f1exp.dreamer import build_agent
 
         payload = load_checkpoint(Path(path), map_location=str(device))
-        cfg = OmegaConf.create(payload["config"])
+        saved = OmegaConf.create(payload["config"])
+        if cfg is not None:
+            keys = ("env.lidar.beams", "env.lidar.fov", "env.lidar.max_range")
+            keys += ("env.lidar.downsample", "env.action", "env.speed_scale")
+            check_compatible(saved, cfg, Path(path), keys=keys)
+        cfg = saved
         act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         agent = build_agent(cfg, observation_space, act_space, torch.device(device))
         try:
