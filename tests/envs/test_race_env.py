@@ -49,7 +49,8 @@ def test_fixed_start_is_on_the_centerline_at_s0():
     e.close()
 
 
-def test_random_start_is_on_the_centerline_facing_along_it(env):
+def test_random_start_is_on_the_centerline_facing_along_it():
+    env = f1exp.make_env(*OVAL, "env.start.mode=random")
     starts = []
     for seed in range(5):
         _, info = env.reset(seed=seed)
@@ -59,6 +60,7 @@ def test_random_start_is_on_the_centerline_facing_along_it(env):
         )
         starts.append(s)
     assert np.ptp(starts) > 0.1 * env.track.length
+    env.close()
 
 
 def test_actions_are_denormalised_in_step(env):
