@@ -17,10 +17,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import sys
 import time
 from pathlib import Path
+
+from machine import cpu_model  # experiments/machine.py: run as a script from here
 
 REPO = Path(__file__).resolve().parents[1]
 ENCODERS = ["mlp", "cnn_polar", "cnn_bev", "conv1d"]
@@ -46,16 +47,6 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--length", type=int, default=64)
     return p.parse_args()
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def timed(fn, warmup: int, repeats: int) -> tuple[float, float]:

@@ -23,13 +23,13 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import platform
 import statistics
 import time
 
 import mujoco
 import numpy as np
 from hydra.utils import instantiate
+from machine import cpu_model  # experiments/machine.py: run as a script from here
 from omegaconf import OmegaConf
 
 from f1exp.config import CONF_DIR, REPO_ROOT
@@ -61,14 +61,7 @@ class Clock:
 
 
 def machine() -> str:
-    model = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next(
-                line.split(":", 1)[1].strip() for line in f if line.startswith("model name")
-            )
-    except (OSError, StopIteration):
-        pass
+    model = cpu_model()
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
     return f"{model}, {os.cpu_count()} cores, load average {load}; mujoco {mujoco.__version__}"
 

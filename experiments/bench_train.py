@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import sys
 import time
 from pathlib import Path
+
+from machine import cpu_model  # experiments/machine.py: run as a script from here
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -55,16 +56,6 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--length", type=int, default=64)
     p.add_argument("--beams", type=int, default=108, help="lidar observation size")
     return p.parse_args()
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def main() -> None:
