@@ -1,11 +1,16 @@
 # @package _global_
-# sweeps=encoders with a fifth of the default env steps (trainer.steps 100000 -> 20000), sized for
-# the 2-core machine: about 10-15 min per MLP run there, more for the CNNs (see
-# experiments/bench_encoders.py for the update cost of each encoder).
+# sweeps=encoders cut to what the 2-core machine can run in one sitting: 30 k env steps (the default
+# MLP agent's first clean lap came at 30 k) and two seeds, 6 runs. About 25-35 min per run there with
+# two runs side by side (trainer.torch_threads=1 each); see the README's encoder table.
 defaults:
   - encoders
 
+hydra:
+  sweeper:
+    params:
+      seed: 0,1
+
 trainer:
-  steps: 20000
+  steps: 30000
   eval_every: 5000
-  checkpoint_every: 5000
+  checkpoint_every: 10000

@@ -253,6 +253,42 @@ def test_beams_through_and_beside_vertices_on_a_real_circuit(real_tracks):
     check_vertex_sweep([track.left_wall, track.right_wall], 10)
 
 
+def planar_towards(walls, origins, directions, max_range):
+    """The planar caster from each origin along its directions: one single-beam LiDAR per
+    direction (offset 0), its pose turned to face the aim."""
+    one_beam = LidarSensor(2, 1e-3, max_range, min_range=0.0, noise_std=0.0, offset=0.0)
+    rays = PlanarRayCaster(walls, one_beam)
+    half = 0.5 * one_beam.fov  # beam 0 points at -fov/2 from the heading
+    yaw = np.arctan2(directions[..., 1], directions[..., 0]) + half
+    return np.array(
+        [[rays.cast((*o, a))[0] for a in yaws] for o, yaws in zip(origins, yaw, strict=True)]
+    )
+
+
+@pytest.mark.parametrize(("track_name", "stride"), [("oval", 1), ("spielberg", 5)])
+def test_planar_beams_through_and_beside_every_vertex(track_name, stride, request):
+    """Every vertex of the 40 m oval (and every 5th origin of Spielberg's, to stay fast)."""
+    if track_name == "oval":
+        cfg = OmegaConf.load(CONF_DIR / "track" / "oval.yaml")
+        track = instantiate(cfg, straight_length=40.0)
+    else:
+        cfg = OmegaConf.load(CONF_DIR / "track" / "csv.yaml")
+        cfg.path = str(request.getfixturevalue("real_tracks") / "Spielberg_centerline.csv")
+        track = instantiate(cfg)
+    walls = [track.left_wall, track.right_wall]
+    origins, directions = vertex_beams(walls)
+    origins, directions = origins[::stride], directions[::stride]
+    max_range = 2 * AIM_DISTANCE
+    count = directions.shape[1]
+    want = exact_ranges(np.repeat(origins, count, 0), directions.reshape(-1, 2), walls, max_range)
+    got = planar_towards(walls, origins, directions, max_range).reshape(-1)
+    worst = np.argmax(np.abs(got - want))
+    # exact in double precision: the casters solve the same 2-D intersection
+    assert abs(got[worst] - want[worst]) <= 1e-9, (
+        f"beam {worst}: {got[worst]} m, exact {want[worst]} m"
+    )
+
+
 def test_beam_through_the_first_vertex_of_the_oval():
     # The reported case: the sensor right below the inner wall's first vertex (x = 0, y = -3.9 on
     # a 2.2 m wide road around y = -5), the middle of 3 beams over pi straight at it.
