@@ -9,6 +9,11 @@ and calls torch.set_num_threads(1) if torch is loaded. The trainer's rule (f1exp
 - workers step while the trainer updates (step_async before, step_wait after an update):
   `torch_threads_beside_workers(cores, workers)` = cores - workers, at least 1.
 
+Info: a vector env passes on only VECTOR_INFO_KEYS of each env's info (what the trainer and
+the evaluator read); the 1080-beam `scan` and the reward breakdown stay with the env. Merging
+every key into the vector info dict (gymnasium's `_add_info`, per key and env) and pickling the
+scan through the worker pipe cost the parent about as much as stepping an env.
+
 Failures: a worker that raises, dies (e.g. SIGKILL) or stops answering for `timeout` seconds
 makes step/reset raise `WorkerError` naming the worker, the exception and its traceback;
 the vector env is then closed (remaining workers terminated), never left hanging.
@@ -29,6 +34,17 @@ from omegaconf import DictConfig
 
 from f1exp.envs.factory import build_env
 
+VECTOR_INFO_KEYS = (
+    "pose",
+    "speed",
+    "progress",
+    "total_progress",
+    "lap",
+    "lap_times",
+    "collision",
+    "wrong_way",
+    "time",
+)
 WORKER_TIMEOUT = 60.0  # s a worker may take for one step or reset (a reset may build a track)
 DEATH_GRACE = 1.0  # s to wait for a worker whose pipe closed to be reaped (to name its signal)
 THREAD_VARIABLES = (
@@ -49,12 +65,31 @@ def torch_threads_beside_workers(cores: int, workers: int) -> int:
     return max(1, int(cores) - int(workers))
 
 
+class InfoKeys(gym.Wrapper):
+    """The env with its info cut down to `keys` (missing keys are an error, not a silent gap)."""
+
+    def __init__(self, env: gym.Env, keys: tuple[str, ...]) -> None:
+        super().__init__(env)
+        self.keys = tuple(keys)
+
+    def _cut(self, info: dict) -> dict:
+        return {k: info[k] for k in self.keys}
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        return obs, self._cut(info)
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        return obs, reward, terminated, truncated, self._cut(info)
+
+
 def _make(cfg: DictConfig, seed_offset: int, in_worker: bool = False):
     if in_worker and "torch" in sys.modules:
         sys.modules["torch"].set_num_threads(1)
     env = build_env(cfg)
     env.action_space.seed(int(cfg.seed) + seed_offset)
-    return env
+    return InfoKeys(env, VECTOR_INFO_KEYS)
 
 
 @contextmanager

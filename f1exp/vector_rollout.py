@@ -14,6 +14,7 @@ import numpy as np
 
 from f1exp.agents.policy import Policy
 from f1exp.rollout import EpisodeResult
+from f1exp.vector import VECTOR_INFO_KEYS as KEYS  # what a vector env passes on
 
 
 def _result(info_rows: list[dict], steps: int) -> EpisodeResult:
@@ -29,9 +30,6 @@ def _result(info_rows: list[dict], steps: int) -> EpisodeResult:
         trajectory=np.asarray([r["pose"][:2] for r in info_rows]),
         speeds=np.asarray([r["speed"] for r in info_rows]),
     )
-
-
-KEYS = ("pose", "speed", "lap", "lap_times", "collision", "total_progress", "wrong_way", "time")
 
 
 def run_vector_episodes(

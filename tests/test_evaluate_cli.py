@@ -45,3 +45,22 @@ def test_bad_config_value_is_reported_with_its_key(tmp_path):
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert done.returncode != 0
     assert "env.action.v_min" in done.stderr
+
+
+def test_episodes_in_worker_processes_match_the_sequential_ones(tmp_path):
+    """eval.num_envs=2 with worker processes: episode k < 2 starts with seed + k, as in the
+    sequential run, so (deterministic FTG, single_track) the episodes are the same."""
+    from f1exp.config import compose
+    from f1exp.evaluate import evaluate
+
+    common = ["agent=ftg", "track=oval", "sim=single_track", "eval.episodes=2", "eval.laps=1"]
+    common += ["eval.time_limit=3.0", "eval.render_png=false"]
+    runs = {}
+    for n, workers in ((1, "none"), (2, "process")):
+        out = tmp_path / f"{n}"
+        out.mkdir()
+        cfg = compose([*common, f"eval.num_envs={n}", f"eval.workers={workers}"])
+        runs[n] = evaluate(cfg, out)["episodes"]
+    assert len(runs[2]) == 2
+    assert runs[2] == runs[1]
+    assert all(ep["steps"] == 75 and not ep["collision"] for ep in runs[1])  # 3 s at 25 Hz

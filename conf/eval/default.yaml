@@ -6,4 +6,8 @@ start:                   # on the centerline at s = 0 facing along it
   mode: fixed
   s: 0.0
   lateral: 0.0
+num_envs: 1              # > 1: episodes run side by side in this many envs (episode k < num_envs
+                         # starts with seed + k as in the sequential run; later ones continue
+                         # each env's random stream)
+workers: none            # none: those envs in this process; process: one worker process each
 render_png: true         # top-down trajectory picture per episode

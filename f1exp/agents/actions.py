@@ -6,6 +6,7 @@ target speed maps a1 linearly from [-1, 1] onto [v_min, v_max] (ARCHITECTURE.md,
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,14 +31,13 @@ class ActionScaler:
 
         A non-finite component is never passed on: NaN steering reads as straight ahead and NaN
         speed as the allowed speed closest to standstill."""
-        a = np.asarray(action, dtype=np.float64).reshape(2)
-        steer_a = float(np.clip(a[0], -1.0, 1.0)) if np.isfinite(a[0]) else 0.0
-        if np.isfinite(a[1]):
-            speed = self.v_min + 0.5 * (float(np.clip(a[1], -1.0, 1.0)) + 1.0) * (
-                self.v_max - self.v_min
-            )
+        a0, a1 = np.asarray(action, dtype=np.float64).reshape(2).tolist()
+        # plain floats: this runs every control step, and numpy's scalar clip costs 10x more
+        steer_a = min(1.0, max(-1.0, a0)) if math.isfinite(a0) else 0.0
+        if math.isfinite(a1):
+            speed = self.v_min + 0.5 * (min(1.0, max(-1.0, a1)) + 1.0) * (self.v_max - self.v_min)
         else:
-            speed = float(np.clip(0.0, self.v_min, self.v_max))
+            speed = min(self.v_max, max(self.v_min, 0.0))
         return steer_a * self.steer_max, speed
 
     def to_action(self, steer: float, speed: float) -> np.ndarray:

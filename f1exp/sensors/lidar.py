@@ -52,6 +52,7 @@ class LidarSensor:
         ranges = np.asarray(true_ranges, dtype=np.float64)
         if self.noise_std > 0.0:
             ranges = ranges + rng.normal(0.0, self.noise_std, size=ranges.shape)
+            return np.clip(ranges, self.min_range, self.max_range, out=ranges)
         return np.clip(ranges, self.min_range, self.max_range)
 
 
@@ -65,14 +66,16 @@ def preprocess_scan(ranges: np.ndarray, max_range: float, downsample: int) -> np
     """
     if downsample < 1:
         raise ValueError(f"env.lidar.downsample must be >= 1, got {downsample}")
-    r = np.asarray(ranges, dtype=np.float32)
+    r = np.asarray(ranges)
     if r.ndim != 1:
         raise ValueError(f"a scan must be 1-D, got shape {r.shape}")
     if r.shape[0] % downsample:
         raise ValueError(
             f"env.lidar.downsample={downsample} must divide the beam count {r.shape[0]}"
         )
-    r = np.where(np.isnan(r) | (r == np.inf), max_range, r)
-    r = np.clip(np.nan_to_num(r, neginf=0.0), 0.0, max_range)
-    r = r.reshape(-1, downsample).min(axis=1)
+    # Pool first, then clean the pooled values: fmin skips NaN, so a group's minimum is its
+    # smallest number (NaN only if all are NaN), and cleaning commutes with the minimum: the same
+    # result as cleaning every beam first, at a tenth of the work.
+    r = np.fmin.reduce(r.reshape(-1, downsample), axis=1).astype(np.float32)
+    r = np.fmax(np.fmin(r, max_range), 0.0)  # NaN, +inf -> max_range; -inf, negative -> 0
     return (r / max_range).astype(np.float32)

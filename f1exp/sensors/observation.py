@@ -9,6 +9,8 @@ Keys (all float32 1-D):
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from gymnasium import spaces
 
@@ -39,12 +41,18 @@ def build_observation(
     steer_max: float,
 ) -> dict[str, np.ndarray]:
     """Raw scan (m), speed (m/s), steering angle (rad) and last action -> observation dict."""
-    speed = float(speed) if np.isfinite(speed) else 0.0
-    steering = float(steering) if np.isfinite(steering) else 0.0
-    prev = np.nan_to_num(np.asarray(prev_action, dtype=np.float32).reshape(2), nan=0.0)
+    speed, steering = float(speed), float(steering)
+    speed = speed if math.isfinite(speed) else 0.0
+    steering = min(1.0, max(-1.0, steering / steer_max)) if math.isfinite(steering) else 0.0
+    prev = np.asarray(prev_action, dtype=np.float32).reshape(2).tolist()
     return {
         "lidar": preprocess_scan(scan, max_range, downsample),
         "speed": np.array([speed / speed_scale], dtype=np.float32),
-        "steering": np.array([np.clip(steering / steer_max, -1.0, 1.0)], dtype=np.float32),
-        "prev_action": np.clip(prev, -1.0, 1.0),
+        "steering": np.array([steering], dtype=np.float32),
+        "prev_action": np.array([_unit(v) for v in prev], dtype=np.float32),
     }
+
+
+def _unit(v: float) -> float:
+    """Clip to [-1, 1]; NaN reads as 0 (no command). Plain floats: cheaper than numpy here."""
+    return 0.0 if math.isnan(v) else min(1.0, max(-1.0, v))

@@ -31,19 +31,16 @@ TWO_PI = 2.0 * math.pi
 class PlanarRayCaster:
     """Ranges (m) of the LiDAR's beams from a pose, capped at max_range (RayCaster's contract).
 
-    `beam_tolerance` (in beam spacings) widens each segment's beam interval so that a beam whose
-    bearing rounds to just outside a vertex is still tried against both segments there;
-    `overhang` (a fraction of the segment) accepts a hit that rounds to just past an end. Both
-    only close round-off cracks at vertices (a beam aimed exactly at a vertex read past the wall
-    before they existed); they are far below anything a scan resolves.
+    A segment is tried only on the beams whose bearings lie between its end points' bearings,
+    widened by `beam_tolerance` beam spacings so that a beam aimed exactly at a vertex (whose
+    bearing may round to either side of it) is tried on both segments there; before the
+    widening such beams could read past the wall. The widening reaches 1e-6 x 4.4 mrad beyond a
+    vertex for the default LiDAR: a hit on the segment's extension that far out is within
+    nanometres of the vertex unless the beam grazes the wall.
     """
 
     def __init__(
-        self,
-        walls: Sequence[np.ndarray],
-        lidar: LidarSensor,
-        beam_tolerance: float = 1e-6,
-        overhang: float = 1e-9,
+        self, walls: Sequence[np.ndarray], lidar: LidarSensor, beam_tolerance: float = 1e-6
     ) -> None:
         polys = validate_walls(walls)
         self.start = np.vstack(polys)
@@ -54,26 +51,31 @@ class PlanarRayCaster:
         self.end = np.concatenate(
             [f + (np.arange(len(p)) + 1) % len(p) for f, p in zip(first_vertex, polys, strict=True)]
         )
-        # a segment starting farther than max_range + its length is out of range
+        # a segment starting farther than max_range + its length is out of range; when the
+        # whole scene fits within max_range from anywhere, skip the test
         self._reach2 = (lidar.max_range + np.hypot(self.edge[:, 0], self.edge[:, 1])) ** 2
+        extent = self.start.max(axis=0) - self.start.min(axis=0)
+        self._all_in_reach = float(np.hypot(*extent)) < lidar.max_range
         self.lidar = lidar
-        self.beam_tolerance, self.overhang = float(beam_tolerance), float(overhang)
+        self.beam_tolerance = float(beam_tolerance)
+        self._inv_inc = 1.0 / lidar.angle_increment
         angles = lidar.angles()
-        self._cos, self._sin = np.cos(angles), np.sin(angles)
+        self._cos, self._sin = np.cos(angles), np.sin(angles)  # beam directions, sensor frame
 
     def cast(self, pose: np.ndarray) -> np.ndarray:
         x, y, yaw = (float(v) for v in pose)
         c, s = math.cos(yaw), math.sin(yaw)
-        lidar = self.lidar
-        inc, half, beams = lidar.angle_increment, 0.5 * lidar.fov, lidar.beams
+        lidar, beams = self.lidar, self.lidar.beams
         out = np.full(beams, lidar.max_range)
         a = self.start - (x + lidar.offset * c, y + lidar.offset * s)  # vertices from the sensor
-        bearing = np.arctan2(a[:, 1], a[:, 0])  # of every vertex: a segment's ends share them
-        bearing -= yaw
         keep = np.einsum("ij,ij->i", a, self.normal) > 0.0  # road side towards the sensor
-        keep &= np.einsum("ij,ij->i", a, a) < self._reach2
+        if not self._all_in_reach:
+            keep &= np.einsum("ij,ij->i", a, a) < self._reach2
+        ax, ay = a[:, 0], a[:, 1]
+        # every vertex's bearing from the heading (a segment's ends share them), in (-pi, pi]
+        bearing = np.arctan2(ay * c - ax * s, ax * c + ay * s)
         seg = np.flatnonzero(keep)
-        bearing_a = (bearing[seg] + math.pi) % TWO_PI - math.pi
+        bearing_a = bearing[seg]
         sweep = (bearing[self.end[seg]] - bearing_a + math.pi) % TWO_PI - math.pi  # < pi
         low = np.where(sweep >= 0.0, bearing_a, bearing_a + sweep)
         high = low + np.abs(sweep)
@@ -83,25 +85,25 @@ class PlanarRayCaster:
             low = np.concatenate([low, low[over] - TWO_PI, low[under] + TWO_PI])
             high = np.concatenate([high, high[over] - TWO_PI, high[under] + TWO_PI])
             seg = np.concatenate([seg, seg[over], seg[under]])
-        tol = self.beam_tolerance
-        first = np.maximum(np.ceil((low + half) / inc - tol).astype(np.int64), 0)
-        last = np.minimum(np.floor((high + half) / inc + tol).astype(np.int64), beams - 1)
+        shift = 0.5 * lidar.fov * self._inv_inc  # beam i sits at bearing (i - shift) * increment
+        first = np.ceil(low * self._inv_inc + (shift - self.beam_tolerance)).astype(np.int64)
+        last = np.floor(high * self._inv_inc + (shift + self.beam_tolerance)).astype(np.int64)
+        np.maximum(first, 0, out=first)
+        np.minimum(last, beams - 1, out=last)
         span = np.maximum(last - first + 1, 0)
         total = int(span.sum())
         if not total:
             return out
-        # One (beam, segment) pair per beam a segment covers, segment by segment.
-        ax, ay, ex, ey = a[seg, 0], a[seg, 1], self.edge[seg, 0], self.edge[seg, 1]
-        ax, ay, ex, ey, a_cross_e = np.repeat(
-            np.stack([ax, ay, ex, ey, ax * ey - ay * ex]), span, axis=1
+        # One (beam, segment) pair per beam a segment covers, segment by segment. Beam t d meets
+        # segment a + w e at t = (a x e) / (d x e); with e in the sensor frame d is the beam's own
+        # (cos, sin). The cross product a x e does not depend on the frame.
+        ex, ey = self.edge[seg, 0], self.edge[seg, 1]
+        ax, ay = ax[seg], ay[seg]
+        ex_s, ey_s, a_cross_e = np.repeat(
+            np.stack([ex * c + ey * s, ey * c - ex * s, ax * ey - ay * ex]), span, axis=1
         )
         beam = np.repeat(first - np.cumsum(span) + span, span) + np.arange(total)
-        dx = (c * self._cos - s * self._sin)[beam]  # beam directions in the world frame
-        dy = (s * self._cos + c * self._sin)[beam]
-        den = dx * ey - dy * ex  # beam t d meets segment a + w e where t d - w e = a
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = a_cross_e / den
-            w = (ax * dy - ay * dx) / den
-        hit = (t > 0.0) & (w >= -self.overhang) & (w <= 1.0 + self.overhang)
-        np.minimum.at(out, beam[hit], t[hit])
+        with np.errstate(divide="ignore", invalid="ignore"):  # a beam along a segment: no hit
+            t = a_cross_e / (self._cos[beam] * ey_s - self._sin[beam] * ex_s)
+        np.minimum.at(out, beam, np.where(t > 0.0, t, np.inf))
         return out

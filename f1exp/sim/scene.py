@@ -39,6 +39,7 @@ pairs wheels with the ground, BODY_BIT pairs the car's body (or a footprint) wit
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -331,7 +332,7 @@ class WallScene:
         """Whether the footprint at pose [x, y, yaw] overlaps or touches any wall."""
         x, y, yaw = (float(v) for v in pose)
         q = self._qpos
-        self.data.qpos[q : q + 7] = (x, y, 0.0, np.cos(0.5 * yaw), 0.0, 0.0, np.sin(0.5 * yaw))
+        self.data.qpos[q : q + 7] = (x, y, 0.0, math.cos(0.5 * yaw), 0.0, 0.0, math.sin(0.5 * yaw))
         mujoco.mj_kinematics(self.model, self.data)
         mujoco.mj_collision(self.model, self.data)
         return self.data.ncon > 0

@@ -112,6 +112,7 @@ class Track:
         self._lists = tuple(
             a.tolist() for a in (self.s, seg_len, self._seg_heading, self._turn, self._mid_gap)
         )
+        self._width_lists = (self.w_left.tolist(), self.w_right.tolist())
 
     # ----------------------------------------------------------------- Frenet frame
     def _heading(self, k: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -200,7 +201,17 @@ class Track:
 
     # ----------------------------------------------------------------- road extent
     def lateral_limits(self, s: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
-        """Nominal (left, right) half-widths at arc length s, interpolated between vertices."""
+        """Nominal (left, right) half-widths at arc length s, interpolated between vertices.
+
+        A scalar s takes a plain-float path (the env asks once per step) and returns floats."""
+        if np.ndim(s) == 0:
+            s_list, seg_len = self._lists[0], self._lists[1]
+            s = float(s) % self.length
+            k = min(max(bisect.bisect_right(s_list, s) - 1, 0), len(s_list) - 1)
+            t = min(max((s - s_list[k]) / seg_len[k], 0.0), 1.0)
+            nxt = (k + 1) % len(s_list)
+            left, right = self._width_lists
+            return (1 - t) * left[k] + t * left[nxt], (1 - t) * right[k] + t * right[nxt]
         k, t = self._locate(s)
         nxt = (k + 1) % len(self.s)
         wl = (1 - t) * self.w_left[k] + t * self.w_left[nxt]
