@@ -146,7 +146,12 @@ class RMSNorm(nn.RMSNorm):
     stay bfloat16, computed by RMSNormFunction."""
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return RMSNormFunction.apply(x, self.weight.to(x.dtype), self.eps)
+        weight = self.weight.to(x.dtype)
+        if x.numel() < SMALL_NUMEL and not torch.is_grad_enabled():
+            # Acting (inference mode, one observation): F.rms_norm alone, without the autograd
+            # Function's Python round trip; 10 us against 22 us for the aten kernel at (1, 256).
+            return F.rms_norm(x, (x.shape[-1],), weight, self.eps)
+        return RMSNormFunction.apply(x, weight, self.eps)
 
 
 class LayerNorm(nn.LayerNorm):

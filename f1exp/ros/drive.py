@@ -8,6 +8,7 @@ env.speed_scale); the car's limits from vehicle.*. On exit it publishes a last s
 
 from __future__ import annotations
 
+import gc
 import logging
 import math
 from collections.abc import Callable
@@ -70,6 +71,11 @@ def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -
     )
     try:
         node = build_driver(cfg, transport)
+        # Everything loaded so far (torch, the model, Hydra) lives as long as the node: move it
+        # out of the garbage collector's sight, so a collection between two scans walks only
+        # what the callbacks allocate instead of every object of the process.
+        gc.collect()
+        gc.freeze()
         log.info(
             "driving with agent=%s on %s (domain %d): %s -> %s",
             cfg.agent.name,
