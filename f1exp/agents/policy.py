@@ -20,3 +20,8 @@ class Policy(ABC):
 
     def reset(self) -> None:  # noqa: B027 - stateless policies need not override it
         """Forget any recurrent state (a new episode, or a new start on the car)."""
+
+    def prepare(self) -> None:  # noqa: B027 - most policies have nothing to do ahead
+        """Do now the part of the next `act` that needs no observation (the ROS node calls it
+        after publishing, so that the next scan's answer has less to compute). Optional: `act`
+        gives the same result with or without it."""

@@ -111,15 +111,25 @@ class DreamerAgent:
         """One step for B envs. Where is_first, the state is reset before the step. explore=True
         samples the action, False takes the policy mean (the reference always samples). The
         latent is sampled either way, as in the reference. Actions are clipped to [-1, 1]."""
+        deter = self.policy_core(state, is_first)
+        return self.policy_readout(obs, deter, explore)
+
+    @torch.inference_mode()
+    def policy_core(self, state: PolicyState, is_first: torch.Tensor) -> torch.Tensor:
+        """The part of `policy` that needs no observation: the next deterministic state."""
+        is_first = torch.as_tensor(is_first, dtype=torch.bool, device=self.device)
+        return self.wm.rssm.obs_core(state.deter, state.stoch, state.action, is_first)
+
+    @torch.inference_mode()
+    def policy_readout(
+        self, obs: Mapping[str, torch.Tensor], deter: torch.Tensor, explore: bool
+    ) -> tuple[torch.Tensor, PolicyState]:
+        """The rest of `policy`, given `policy_core`'s state: encode, posterior, actor."""
         obs = {
             k: torch.as_tensor(obs[k], dtype=torch.float32, device=self.device)
             for k in self.wm.encoder.keys
         }
-        is_first = torch.as_tensor(is_first, dtype=torch.bool, device=self.device)
-        tokens = self.wm.encoder(obs)
-        deter, stoch = self.wm.rssm.obs_step(
-            state.deter, state.stoch, state.action, is_first, tokens
-        )
+        stoch = self.wm.rssm.obs_posterior(deter, self.wm.encoder(obs))
         mean, std = self.ac.actor.dist(self.wm.rssm.feat(deter, stoch))
         action = mean + std * torch.randn_like(mean) if explore else mean
         action = action.clamp(-1.0, 1.0)

@@ -25,6 +25,14 @@ class DreamerPolicy(Policy):
     def reset(self) -> None:
         self.state = self.agent.initial_state(1)
         self.first = True
+        self._next_deter = None  # the recurrent update done ahead by prepare()
+
+    def prepare(self) -> None:
+        """The next step's recurrent update h_t = f(h_t-1, z_t-1, a_t-1): it needs no
+        observation, so a real-time caller runs it while waiting for the next scan."""
+        if self._next_deter is None:
+            first = self.torch.tensor([self.first], device=self.device)
+            self._next_deter = self.agent.policy_core(self.state, first)
 
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         torch = self.torch
@@ -32,8 +40,9 @@ class DreamerPolicy(Policy):
             k: torch.as_tensor(np.asarray(v, np.float32)[None], device=self.device)
             for k, v in obs.items()
         }
-        first = torch.tensor([self.first], device=self.device)
-        action, self.state = self.agent.policy(batch, self.state, first, explore=self.explore)
+        self.prepare()
+        deter, self._next_deter = self._next_deter, None
+        action, self.state = self.agent.policy_readout(batch, deter, explore=self.explore)
         self.first = False
         return action[0].detach().cpu().numpy().astype(np.float32)
 

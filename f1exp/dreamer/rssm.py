@@ -245,15 +245,32 @@ class RSSM(nn.Module):
         sample: bool = True,
     ):
         """One filtering step for acting: (N, ...) tensors in, (deter, stoch) out."""
-        dtype = activation_dtype(tokens.device.type)
+        deter = self.obs_core(deter, stoch, prev_action, is_first)
+        return deter, self.obs_posterior(deter, tokens, sample)
+
+    def obs_core(
+        self,
+        deter: torch.Tensor,
+        stoch: torch.Tensor,
+        prev_action: torch.Tensor,
+        is_first: torch.Tensor,
+    ) -> torch.Tensor:
+        """The recurrent half of obs_step, h_t = f(h_t-1, z_t-1, a_t-1) (paper eq. 1, sequence
+        model): it needs no observation, so a real-time caller can run it before x_t comes."""
+        dtype = activation_dtype(deter.device.type)
         keep = (~is_first).to(dtype).unsqueeze(-1)
-        deter = self.core(
+        return self.core(
             deter.to(dtype) * keep,
             stoch.to(dtype) * keep.unsqueeze(-1),
             self.embed_action(prev_action * keep),
         )
+
+    def obs_posterior(
+        self, deter: torch.Tensor, tokens: torch.Tensor, sample: bool = True
+    ) -> torch.Tensor:
+        """The observation half: z_t ~ q(z_t | h_t, x_t) (paper eq. 1, encoder), one-hot."""
         post = self.posterior_probs(deter, self.post_tokens(tokens))
-        return deter, (sample_onehot(post) if sample else mode_onehot(post)).to(dtype)
+        return (sample_onehot(post) if sample else mode_onehot(post)).to(deter.dtype)
 
     def img_step(self, deter: torch.Tensor, stoch: torch.Tensor, action: torch.Tensor):
         """One prior step: no observation is read (what `compile` compiles)."""

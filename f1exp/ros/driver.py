@@ -129,6 +129,8 @@ class DriverNode:
         self.prev_action = np.clip(np.nan_to_num(action, nan=0.0), -1.0, 1.0)
         self.scans += 1
         self.publish(steer, speed, msg.header.stamp)
+        # After publishing, off the scan-to-command path: the next step's recurrent update.
+        self.policy.prepare()
 
     def on_odom(self, msg) -> None:
         v = float(msg.twist.twist.linear.x)
