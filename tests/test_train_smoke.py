@@ -66,6 +66,20 @@ def test_smoke_writes_required_tensorboard_tags_and_checkpoint(smoke_run):
     assert (smoke_run / "checkpoint.pt").stat().st_size > 0
 
 
+@pytest.mark.parametrize("encoder", ["cnn_polar", "cnn_bev", "conv1d"])
+def test_smoke_run_with_each_image_encoder(encoder, tmp_path):
+    """The whole trainer once per LiDAR-image encoder (the smoke run above is the MLP's), cut
+    to 200 env steps: prefill, updates through the CNN, evaluation, checkpoint, TensorBoard."""
+    short = ["trainer.steps=200", "trainer.prefill.steps=100", "trainer.eval_every=200"]
+    short += ["trainer.train_ratio=16"]  # 25 updates
+    run(train_cmd(tmp_path, f"encoder={encoder}", *short))
+    acc = scalars(tmp_path)
+    tags = set(acc.Tags()["scalars"])
+    assert {"loss/world_model", "loss/decoder_lidar", "eval/progress"} <= tags
+    assert acc.Scalars("train/updates")[-1].value > 0
+    assert (tmp_path / "checkpoint.pt").stat().st_size > 0
+
+
 def test_trained_agent_evaluates_and_refuses_other_observations(smoke_run, tmp_path):
     import json
 
