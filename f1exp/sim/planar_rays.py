@@ -10,9 +10,11 @@ polyline in the plane: the same road-side faces the shared MuJoCo ray scene is b
    tested against both segments there): every (beam, segment) pair is intersected exactly and
    each beam keeps its nearest hit.
 
-One pass: a near/far split as in f1exp.sim.raycast costs more here than it saves (measured:
-oval 204 us one pass against 309 us in two; Spielberg 304 against 399; mj_multiRay 553 and 718
-us, CPU time per 1080-beam scan on the 2-core machine).
+One pass: a near/far split as in f1exp.sim.raycast costs more here than it saves (measured
+with an earlier version: oval 204 us one pass against 309 us in two). Per 1080-beam scan on the
+2-core machine (experiments/bench_sim.py): oval 0.13 ms, Spielberg 0.32 ms, against 0.55 and
+1.05 ms for the two-pass mj_multiRay of sim=mujoco. The cost is numpy's per-call overhead
+(about 50 array operations per scan, on a few hundred segments and about 1.5 pairs per beam).
 """
 
 from __future__ import annotations
