@@ -81,6 +81,12 @@ class Collector:
 
     def step(self, use_agent: bool) -> list[dict]:
         """One step of every env; returns the episodes that ended in it."""
+        self.send(use_agent)
+        return self.receive()
+
+    def send(self, use_agent: bool) -> None:
+        """Choose every env's action, store the transition, and start the step: worker envs
+        step from here until `receive`, so the trainer can update in between."""
         torch = self.torch
         if use_agent:
             if not self.used_agent:  # the agent takes over mid-episode: start its state afresh
@@ -101,7 +107,16 @@ class Collector:
                 "is_terminal": self.is_terminal,
             }
         )
-        obs, reward, terminated, truncated, info = self.envs.step(action)
+        if hasattr(self.envs, "step_async"):  # worker processes
+            self.envs.step_async(action)
+        self._action = action
+
+    def receive(self) -> list[dict]:
+        """Finish the step begun by `send`; returns the episodes that ended in it."""
+        if hasattr(self.envs, "step_wait"):
+            obs, reward, terminated, truncated, info = self.envs.step_wait()
+        else:
+            obs, reward, terminated, truncated, info = self.envs.step(self._action)
         self.is_first = self.done.copy()
         self.is_terminal = np.asarray(terminated, bool)
         self.reward = np.asarray(reward, np.float32)

@@ -30,7 +30,11 @@ def configure_torch(cfg: DictConfig):
     if threads == "auto":
         import os
 
+        from f1exp.vector import torch_threads_beside_workers
+
         threads = len(os.sched_getaffinity(0))
+        if cfg.trainer.workers == "process":  # the workers step while torch updates
+            threads = torch_threads_beside_workers(threads, int(cfg.trainer.num_envs))
     torch.set_num_threads(int(threads))
     device = cfg.device
     if device == "auto":
@@ -108,8 +112,14 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     try:
         while step < int(t.steps):
             explore = step >= int(t.prefill.steps)
-            finished = collector.step(use_agent=explore)
+            collector.send(use_agent=explore)  # worker envs step during the updates below
             step += int(t.num_envs)
+            if len(replay) >= int(t.train_after):
+                for _ in range(ratio(step)):
+                    batch = replay.sample(device)
+                    logger.accumulate(agent.train_step(batch))
+                    updates += 1
+            finished = collector.receive()
             for ep in finished:
                 episodes += 1
                 logger.scalar("episode/return", ep["return"], step)
@@ -118,12 +128,6 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                 for lap_time in ep["lap_times"]:
                     logger.scalar("episode/lap_time", lap_time, step)
                 logger.progress(step, progress=f"{ep['progress']:.2f}")
-
-            if len(replay) >= int(t.train_after):
-                for _ in range(ratio(step)):
-                    batch = replay.sample(device)
-                    logger.accumulate(agent.train_step(batch))
-                    updates += 1
 
             if step >= next_log:
                 logger.write_means(step)

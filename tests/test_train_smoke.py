@@ -66,13 +66,22 @@ def test_smoke_writes_required_tensorboard_tags_and_checkpoint(smoke_run):
     assert (smoke_run / "checkpoint.pt").stat().st_size > 0
 
 
-@pytest.mark.parametrize("encoder", ["cnn_polar", "cnn_bev", "conv1d"])
-def test_smoke_run_with_each_image_encoder(encoder, tmp_path):
-    """The whole trainer once per LiDAR-image encoder (the smoke run above is the MLP's), cut
-    to 200 env steps: prefill, updates through the CNN, evaluation, checkpoint, TensorBoard."""
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        ["encoder=cnn_polar"],
+        ["encoder=cnn_bev"],
+        ["encoder=conv1d"],
+        ["trainer.workers=process"],  # the envs step in 2 worker processes during the updates
+    ],
+    ids=["cnn_polar", "cnn_bev", "conv1d", "workers"],
+)
+def test_short_smoke_runs_per_image_encoder_and_with_workers(overrides, tmp_path):
+    """The whole trainer once per LiDAR-image encoder (the smoke run above is the MLP's), and
+    with worker processes, cut to 200 env steps: prefill, updates, evaluation, checkpoint."""
     short = ["trainer.steps=200", "trainer.prefill.steps=100", "trainer.eval_every=200"]
     short += ["trainer.train_ratio=16"]  # 25 updates
-    run(train_cmd(tmp_path, f"encoder={encoder}", *short))
+    run(train_cmd(tmp_path, *overrides, *short))
     acc = scalars(tmp_path)
     tags = set(acc.Tags()["scalars"])
     assert {"loss/world_model", "loss/decoder_lidar", "eval/progress"} <= tags
