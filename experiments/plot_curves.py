@@ -60,7 +60,9 @@ def plot(runs: list[Path], group: str | None, out: Path, tags=TAGS) -> None:
         for name, curves in sorted(groups.items()):
             grid = np.unique(np.concatenate([c[0] for c in curves]))
             ys = np.stack([np.interp(grid, c[0], c[1]) for c in curves])
-            ax.plot(grid, ys.mean(0), label=f"{name} (n={len(curves)})")
+            # markers where there are few points (a lap time logged once is a point, not a line)
+            marker = "o" if len(grid) <= 12 else None
+            ax.plot(grid, ys.mean(0), marker=marker, label=f"{name} (n={len(curves)})")
             if len(curves) > 1:
                 ax.fill_between(grid, ys.min(0), ys.max(0), alpha=0.2)
         ax.set_title(tag)
