@@ -43,9 +43,7 @@ def run_row(run: Path, tail: int) -> dict:
     summary = summarise(run)
     progress = acc.Scalars("eval/progress")
     last_step = progress[-1].step
-    laps = (
-        {e.step: e.value for e in acc.Scalars("eval/lap_time")} if summary["eval_lap_times"] else {}
-    )
+    laps = dict(summary["eval_lap_times"])  # step -> lap time (s) of the evaluations that lapped
     episodes = [e.value for e in acc.Scalars("episode/progress") if e.step > last_step - tail]
     updates = acc.Scalars("train/updates")
     wall = updates[-1].wall_time - updates[0].wall_time
