@@ -2,7 +2,8 @@
 physics step time, and the cost of each wall representation for rays.
 
     uv run python experiments/bench_sim.py [--backends mujoco single_track] [--steps 2000]
-        [--tracks oval spielberg] [--ray-geoms mesh box] [--env [--workers 1 2]]
+        [--tracks oval spielberg] [--ray-geoms mesh box]
+        [--env [--workers 1 2] [--repeats 5] [--control-dt 0.04]]
 
 Backends come from conf/sim/<name>.yaml, the car from conf/vehicle/f1tenth.yaml, the LiDAR
 from conf/env/default.yaml (1080 beams, noise off: the backends return exact ranges). Each run
@@ -11,10 +12,14 @@ counts reset + step + scan per control step; a crash resets at the start, inside
 Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also
 times f1exp.make_env's full RaceEnv on the oval with smoothed random actions; with `--workers`
 N > 1, N such envs step together in N worker processes (f1exp.vector, as trainer.workers=process),
-timed per wall second for all envs together. A backend `single_track:planar` is sim=single_track
-with sim.lidar_caster=planar. Rates are given per CPU second of this process (steps/s per core:
-what one core delivers, unaffected by other processes waiting for the same cores) and per
-wall-clock second; the load average is printed.
+timed per wall second for all envs together. The env runs are repeated `--repeats` times, the
+backends interleaved, and the table gives medians, each backend's ratio to the first one named,
+and to f1tenth_gym at the same control rate (REFERENCE.md: 3,500 physics steps/s with a scan at
+every physics step on the 2-core machine, so at a control period T it makes T / 0.01 steps, and
+scans, per control step). `--control-dt` sets sim.control_dt for every backend. A backend
+`single_track:mujoco` is sim=single_track with sim.lidar_caster=mujoco. Rates are given per CPU
+second of this process (steps/s per core: what one core delivers, unaffected by other processes
+waiting for the same cores) and per wall-clock second; the load average is printed.
 Not a test.
 """
 
@@ -43,6 +48,10 @@ SPIELBERG = (
 )
 SCAN_REPEATS = 7  # timing runs per scan measurement (median reported)
 SCAN_POSES = 40  # poses along the centerline per run
+# f1tenth_gym, one car, 1080 beams, on the 2-core machine (shared REFERENCE.md): physics steps/s,
+# each with a scan, at its RK4 timestep (s)
+F1TENTH_GYM_STEPS_PER_S = 3500.0
+F1TENTH_GYM_DT = 0.01
 
 
 class Clock:
@@ -120,6 +129,7 @@ def bench_backend(name: str, track, vehicle, lidar: LidarSensor, args) -> dict:
     sim = instantiate(cfg)(track=track, vehicle=vehicle, lidar=lidar)
     physics_dt = float(cfg.get("timestep", cfg.get("dt")))
     substeps = round(sim.control_dt / physics_dt)
+    sim.scan()  # outside the timing: a compiled caster loads on its first call
     total, physics, resets = Clock(), Clock(), 0
     with total:
         state = sim.reset(track.pose_at(0.0))
@@ -160,10 +170,15 @@ def bench_rays(track, lidar: LidarSensor, args) -> list[tuple]:
     return rows
 
 
+def env_overrides(name: str, args) -> list[str]:
+    rate = [f"sim.control_dt={args.control_dt}"] if args.control_dt else []
+    return [*sim_config(name)[1], "track=oval", *rate]
+
+
 def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
     import f1exp
 
-    overrides = [*sim_config(name)[1], "track=oval"]
+    overrides = env_overrides(name, args)
     if workers > 1:
         return None, bench_workers(overrides, args, workers)
     env = f1exp.make_env(*overrides)
@@ -210,6 +225,10 @@ def main() -> None:
     parser.add_argument("--ray-geoms", nargs="*", default=["mesh", "box"])
     parser.add_argument("--env", action="store_true", help="also time f1exp.make_env on the oval")
     parser.add_argument("--workers", nargs="+", type=int, default=[1], help="--env: env processes")
+    parser.add_argument("--repeats", type=int, default=5, help="--env: runs per figure (median)")
+    parser.add_argument(
+        "--control-dt", type=float, default=None, help="--env: sim.control_dt (s), all backends"
+    )
     args = parser.parse_args()
 
     env_cfg = OmegaConf.load(CONF_DIR / "env" / "default.yaml")
@@ -238,12 +257,38 @@ def main() -> None:
             for geoms, ngeom, near, ms, build in bench_rays(track, lidar, args):
                 print(f"{tname:10} {geoms:9} {ngeom:6d} {str(near):>6} {ms:8.3f} {build:8.2f}")
     if args.env:
-        print("\n{:32} {:>7} {:>9} {:>9}".format("env (oval)", "workers", "cpu st/s", "wall st/s"))
+        print_env_table(args)
+
+
+def print_env_table(args) -> None:
+    """Medians over --repeats interleaved runs; ratios to the first backend and f1tenth_gym."""
+    from f1exp.config import compose
+
+    runs = {(b, w): [] for w in args.workers for b in args.backends}
+    for _ in range(args.repeats):
+        for b, w in runs:
+            runs[(b, w)].append(bench_env(b, args, w))
+    control_dt = float(compose(env_overrides(args.backends[0], args)).sim.control_dt)
+    gym_rate = F1TENTH_GYM_STEPS_PER_S * F1TENTH_GYM_DT / control_dt
+    print(
+        f"\nenv (oval), control_dt {control_dt} s; median of {args.repeats} runs; f1tenth_gym "
+        f"at this control rate: {gym_rate:.0f} control steps/s (REFERENCE.md)"
+    )
+    head = ("backend", "workers", "cpu st/s", "wall st/s", "wall min-max", "x first", "x f1t_gym")
+    print("{:32} {:>7} {:>9} {:>9} {:>13} {:>8} {:>9}".format(*head))
+    for workers in args.workers:
+        base = None
         for b in args.backends:
-            for workers in args.workers:
-                cpu, wall = bench_env(b, args, workers)
-                cpu_text = "-" if cpu is None else f"{cpu:.0f}"  # workers' CPU: not this process
-                print(f"{'make_env sim=' + b:32} {workers:7d} {cpu_text:>9} {wall:9.0f}")
+            cpu = [c for c, _ in runs[(b, workers)] if c is not None]
+            wall = [w for _, w in runs[(b, workers)]]
+            med = statistics.median(wall)
+            base = base or med
+            cpu_text = f"{statistics.median(cpu):.0f}" if cpu else "-"  # workers: not our CPU
+            spread = f"{min(wall):.0f}-{max(wall):.0f}"
+            print(
+                f"{'make_env sim=' + b:32} {workers:7d} {cpu_text:>9} {med:9.0f} {spread:>13} "
+                f"{med / base:8.2f} {med / gym_rate:9.2f}"
+            )
 
 
 if __name__ == "__main__":

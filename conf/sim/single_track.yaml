@@ -15,7 +15,8 @@ speed_gain:              # P speed controller kp = factor * a_max / v_max (or / 
   reverse: 2.0           # f1tenth_gym, while reversing
 lidar_height: 0.1        # m above the ground where the beams start (as sim=mujoco)
 lidar_near_range: 5.0    # m: first mj_multiRay pass's cutoff (f1exp.sim.raycast; null: one pass)
-# planar: exact 2-D casting on the shared wall faces, 3-4x faster, within 1e-4 m of mujoco's scan;
+# planar: exact 2-D casting on the shared wall faces (compiled, numba), >10x faster, within
+# 1e-4 m of mujoco's scan;
 # mujoco: mj_multiRay on the shared ray scene, as sim=mujoco
 lidar_caster: planar
 walls:                   # the shared scene's walls: keep equal to conf/sim/mujoco.yaml (parity)

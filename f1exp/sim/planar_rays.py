@@ -1,20 +1,23 @@
-"""An exact 2-D LiDAR over the wall polylines, in numpy: the fast option of sim=single_track.
+"""An exact 2-D LiDAR over the wall polylines, compiled with numba: the fast option of
+sim=single_track.
 
 Walls are vertical and beams horizontal, so a beam's range is where it first crosses a wall
 polyline in the plane: the same road-side faces the shared MuJoCo ray scene is built from
-(f1exp.sim.scene; parity with mj_multiRay in tests/sim/test_parity.py). Per scan:
+(f1exp.sim.scene; parity with mj_multiRay in tests/sim/test_parity.py). Per scan, segment by
+segment:
 
-1. keep the segments whose road side faces the sensor (a beam from the road meets a wall's road
-   side first) and that may come within max_range;
-2. each segment covers the beams between its end points' bearings (a beam through a vertex is
-   tested against both segments there): every (beam, segment) pair is intersected exactly and
-   each beam keeps its nearest hit.
+1. skip the segments whose road side faces away from the sensor (a beam from the road meets a
+   wall's road side first) and those that cannot come within max_range;
+2. a segment covers the beams between its end points' bearings (a beam through a vertex is
+   tested against both segments there): each such beam is intersected with it exactly and keeps
+   its nearest hit.
 
-One pass: a near/far split as in f1exp.sim.raycast costs more here than it saves (measured
-with an earlier version: oval 204 us one pass against 309 us in two). Per 1080-beam scan on the
-2-core machine (experiments/bench_sim.py): oval 0.13 ms, Spielberg 0.32 ms, against 0.55 and
-1.05 ms for the two-pass mj_multiRay of sim=mujoco. The cost is numpy's per-call overhead
-(about 50 array operations per scan, on a few hundred segments and about 1.5 pairs per beam).
+The loop is compiled (numba, as f1tenth_gym compiles its scan): per 1080-beam scan on the
+2-core machine (experiments/bench_sim.py) it costs a few tens of microseconds, against 0.13 ms
+(oval) and 0.32 ms (Spielberg) for the same algorithm in numpy, whose cost was the per-call
+overhead of about 50 array operations, and 0.55 / 1.05 ms for the two-pass mj_multiRay of
+sim=mujoco. The compiled code is cached beside this file (numba `cache=True`): the first scan
+on a fresh checkout compiles for a few seconds, later processes load it.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numba
 import numpy as np
 
 from f1exp.sensors.lidar import LidarSensor
@@ -45,67 +49,72 @@ class PlanarRayCaster:
         self, walls: Sequence[np.ndarray], lidar: LidarSensor, beam_tolerance: float = 1e-6
     ) -> None:
         polys = validate_walls(walls)
-        self.start = np.vstack(polys)
-        self.edge = np.vstack([np.roll(p, -1, axis=0) - p for p in polys])
-        self.normal = np.vstack(away_from_road(polys))
+        self.start = np.ascontiguousarray(np.vstack(polys), dtype=np.float64)
+        self.normal = np.ascontiguousarray(np.vstack(away_from_road(polys)), dtype=np.float64)
         first_vertex = np.cumsum([0] + [len(p) for p in polys[:-1]])
         # segment k runs from vertex k to vertex end[k] (the next one of the same polyline)
         self.end = np.concatenate(
             [f + (np.arange(len(p)) + 1) % len(p) for f, p in zip(first_vertex, polys, strict=True)]
-        )
+        ).astype(np.int64)
+        edge = self.start[self.end] - self.start
         # a segment starting farther than max_range + its length is out of range; when the
         # whole scene fits within max_range from anywhere, skip the test
-        self._reach2 = (lidar.max_range + np.hypot(self.edge[:, 0], self.edge[:, 1])) ** 2
+        self._reach2 = (lidar.max_range + np.hypot(edge[:, 0], edge[:, 1])) ** 2
         extent = self.start.max(axis=0) - self.start.min(axis=0)
-        self._all_in_reach = float(np.hypot(*extent)) < lidar.max_range
+        self._all_in_reach = bool(float(np.hypot(*extent)) < lidar.max_range)
         self.lidar = lidar
         self.beam_tolerance = float(beam_tolerance)
-        self._inv_inc = 1.0 / lidar.angle_increment
         angles = lidar.angles()
         self._cos, self._sin = np.cos(angles), np.sin(angles)  # beam directions, sensor frame
+        # beam i sits at bearing (i - shift) * increment from the heading
+        self._inv_inc = 1.0 / lidar.angle_increment
+        self._shift = 0.5 * lidar.fov * self._inv_inc
 
     def cast(self, pose: np.ndarray) -> np.ndarray:
         x, y, yaw = (float(v) for v in pose)
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(yaw)):
+            raise ValueError(f"LiDAR pose must be finite, got {pose!r}")
         c, s = math.cos(yaw), math.sin(yaw)
-        lidar, beams = self.lidar, self.lidar.beams
-        out = np.full(beams, lidar.max_range)
-        a = self.start - (x + lidar.offset * c, y + lidar.offset * s)  # vertices from the sensor
-        keep = np.einsum("ij,ij->i", a, self.normal) > 0.0  # road side towards the sensor
-        if not self._all_in_reach:
-            keep &= np.einsum("ij,ij->i", a, a) < self._reach2
-        ax, ay = a[:, 0], a[:, 1]
-        # every vertex's bearing from the heading (a segment's ends share them), in (-pi, pi]
-        bearing = np.arctan2(ay * c - ax * s, ax * c + ay * s)
-        seg = np.flatnonzero(keep)
-        bearing_a = bearing[seg]
-        sweep = (bearing[self.end[seg]] - bearing_a + math.pi) % TWO_PI - math.pi  # < pi
-        low = np.where(sweep >= 0.0, bearing_a, bearing_a + sweep)
-        high = low + np.abs(sweep)
-        # An arc across the back (bearing +-pi) continues on the other side: a second interval.
-        over, under = high > math.pi, low < -math.pi
-        if over.any() or under.any():
-            low = np.concatenate([low, low[over] - TWO_PI, low[under] + TWO_PI])
-            high = np.concatenate([high, high[over] - TWO_PI, high[under] + TWO_PI])
-            seg = np.concatenate([seg, seg[over], seg[under]])
-        shift = 0.5 * lidar.fov * self._inv_inc  # beam i sits at bearing (i - shift) * increment
-        first = np.ceil(low * self._inv_inc + (shift - self.beam_tolerance)).astype(np.int64)
-        last = np.floor(high * self._inv_inc + (shift + self.beam_tolerance)).astype(np.int64)
-        np.maximum(first, 0, out=first)
-        np.minimum(last, beams - 1, out=last)
-        span = np.maximum(last - first + 1, 0)
-        total = int(span.sum())
-        if not total:
-            return out
-        # One (beam, segment) pair per beam a segment covers, segment by segment. Beam t d meets
-        # segment a + w e at t = (a x e) / (d x e); with e in the sensor frame d is the beam's own
-        # (cos, sin). The cross product a x e does not depend on the frame.
-        ex, ey = self.edge[seg, 0], self.edge[seg, 1]
-        ax, ay = ax[seg], ay[seg]
-        ex_s, ey_s, a_cross_e = np.repeat(
-            np.stack([ex * c + ey * s, ey * c - ex * s, ax * ey - ay * ex]), span, axis=1
-        )
-        beam = np.repeat(first - np.cumsum(span) + span, span) + np.arange(total)
-        with np.errstate(divide="ignore", invalid="ignore"):  # a beam along a segment: no hit
-            t = a_cross_e / (self._cos[beam] * ey_s - self._sin[beam] * ex_s)
-        np.minimum.at(out, beam, np.where(t > 0.0, t, np.inf))
+        out = np.full(self.lidar.beams, self.lidar.max_range)
+        offset = self.lidar.offset
+        _cast(
+            self.start, self.end, self.normal, self._reach2, self._all_in_reach,
+            x + offset * c, y + offset * s, c, s,
+            self._cos, self._sin, self._inv_inc, self._shift, self.beam_tolerance, out,
+        )  # fmt: skip
         return out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _cast(start, end, normal, reach2, all_in_reach, px, py, c, s, cos_b, sin_b, inv_inc, shift,
+          tolerance, out):  # fmt: skip
+    """Lower `out` (initialised to max_range) to each beam's nearest wall hit from (px, py)."""
+    beams = out.shape[0]
+    for k in range(start.shape[0]):
+        ax, ay = start[k, 0] - px, start[k, 1] - py  # segment start from the sensor
+        if ax * normal[k, 0] + ay * normal[k, 1] <= 0.0:
+            continue  # road side away from the sensor
+        if not all_in_reach and ax * ax + ay * ay >= reach2[k]:
+            continue
+        j = end[k]
+        bx, by = start[j, 0] - px, start[j, 1] - py
+        # Bearings from the heading, computed from the vertex itself so that the two segments
+        # sharing a vertex see the same value there.
+        bearing_a = math.atan2(ay * c - ax * s, ax * c + ay * s)
+        bearing_b = math.atan2(by * c - bx * s, bx * c + by * s)
+        sweep = (bearing_b - bearing_a + math.pi) % TWO_PI - math.pi  # the short way, < pi
+        low = bearing_a if sweep >= 0.0 else bearing_a + sweep
+        high = low + abs(sweep)
+        # Beam t d meets segment a + w e at t = (a x e) / (d x e); d x e is taken in the sensor
+        # frame, where d is the beam's own (cos, sin). a x e does not depend on the frame.
+        ex, ey = bx - ax, by - ay
+        ex_s, ey_s = ex * c + ey * s, ey * c - ex * s
+        a_cross_e = ax * ey - ay * ex
+        # An arc across the back (bearing +-pi) continues on the other side: up to 3 pieces.
+        for wrap in (0.0, -TWO_PI, TWO_PI):
+            first = max(int(math.ceil((low + wrap) * inv_inc + (shift - tolerance))), 0)
+            last = min(int(math.floor((high + wrap) * inv_inc + (shift + tolerance))), beams - 1)
+            for i in range(first, last + 1):
+                t = a_cross_e / (cos_b[i] * ey_s - sin_b[i] * ex_s)  # inf / nan along the wall
+                if t > 0.0 and t < out[i]:
+                    out[i] = t

@@ -4,8 +4,8 @@ One geometry, two dynamics: walls, LiDAR and contacts come from the shared scene
 (f1exp.sim.scene.WallScene: the same wall geoms the MuJoCo backend builds, mj_multiRay scans
 through f1exp.sim.raycast.RayCaster, a footprint box for contacts); only the car's motion
 differs. `lidar_caster=planar` casts the same road-side wall faces in 2-D instead
-(f1exp.sim.planar_rays: the same ranges to float32 precision, 2-3x faster). Per control period
-(`control_dt`) the held targets pass f1tenth_gym's steering delay and controllers
+(f1exp.sim.planar_rays, compiled: the same ranges to float32 precision, >10x faster). Per
+control period (`control_dt`) the held targets pass f1tenth_gym's steering delay and controllers
 (f1exp.sim.controllers) at every physics step of `dt`, and the ST model (f1exp.sim.dynamics)
 advances one RK4 step.
 

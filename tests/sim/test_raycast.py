@@ -300,3 +300,10 @@ def test_beam_through_the_first_vertex_of_the_oval():
     got = caster(walls, sensor, near_range=5.0).cast(pose)
     assert got[1] == pytest.approx(-3.9 - (-5.0 + OFFSET), abs=TOL)
     np.testing.assert_allclose(got, PlanarRayCaster(walls, sensor).cast(pose), atol=TOL)
+
+
+def test_planar_caster_refuses_a_non_finite_pose():
+    track = instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"))
+    rays = PlanarRayCaster([track.left_wall, track.right_wall], lidar(beams=3, fov=np.pi))
+    with pytest.raises(ValueError, match="finite"):
+        rays.cast(np.array([0.0, np.nan, 0.0]))
