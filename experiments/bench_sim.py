@@ -217,7 +217,9 @@ def bench_workers(overrides: list[str], args, workers: int) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--backends", nargs="+", default=["mujoco"], help="conf/sim/<name>.yaml")
+    parser.add_argument(
+        "--backends", nargs="+", default=["mujoco", "single_track"], help="conf/sim/<name>.yaml"
+    )
     parser.add_argument("--tracks", nargs="+", default=["oval", "spielberg"])
     parser.add_argument("--steps", type=int, default=2000, help="control steps per run")
     parser.add_argument("--speed", type=float, default=3.0, help="m/s, pure-pursuit target")

@@ -13,11 +13,11 @@ segment:
    its nearest hit.
 
 The loop is compiled (numba, as f1tenth_gym compiles its scan): per 1080-beam scan on the
-2-core machine (experiments/bench_sim.py) it costs a few tens of microseconds, against 0.13 ms
-(oval) and 0.32 ms (Spielberg) for the same algorithm in numpy, whose cost was the per-call
-overhead of about 50 array operations, and 0.55 / 1.05 ms for the two-pass mj_multiRay of
-sim=mujoco. The compiled code is cached beside this file (numba `cache=True`): the first scan
-on a fresh checkout compiles for a few seconds, later processes load it.
+2-core machine (experiments/bench_sim.py) 0.028 ms on the oval and 0.044 ms on Spielberg,
+against 0.13 and 0.32 ms for the same algorithm in numpy (whose cost was the per-call overhead
+of about 50 array operations) and 0.52 / 0.71 ms for the two-pass mj_multiRay of sim=mujoco.
+The compiled code is cached beside this file (numba `cache=True`): the first scan on a fresh
+checkout compiles for about 2 s, later processes load it.
 """
 
 from __future__ import annotations
