@@ -118,11 +118,12 @@ class RaceEnv(gym.Env):
         self.steps += 1
         scan = self.lidar.measure(self.sim.scan(), self.np_random)
         self._last_scan = scan
-        self.trajectory.append(state.pose[:2].copy())
+        xy = np.array([state.x, state.y])
+        self.trajectory.append(xy)
 
         # The last step's s as hint: a local search, and the car stays on its own stretch of road
         # where two stretches come close.
-        s, lateral, heading = self.track.project(state.pose[:2], hint=self.laps.s)
+        s, lateral, heading = self.track.project(xy, hint=self.laps.s)
         delta = self.laps.update(float(s), self.t)
         collision = bool(self.sim.collision)
         ctx = StepContext(
@@ -138,7 +139,7 @@ class RaceEnv(gym.Env):
             prev_action=self.prev_action,
         )
         reward, parts = self.reward(ctx)
-        self.prev_action = np.clip(action, -1.0, 1.0)
+        self.prev_action = np.minimum(np.maximum(action, -1.0), 1.0)  # np.clip: 3x the overhead
 
         wrong_way = self.laps.wrong_way
         terminated = (collision and self.rules.terminate_on_collision) or (

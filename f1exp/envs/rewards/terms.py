@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
@@ -55,7 +56,7 @@ class TrackSpeedReward(RewardTerm):
     """Metres gained along the centerline: speed projected on the track direction, times dt."""
 
     def __call__(self, ctx: StepContext) -> float:
-        return ctx.speed * float(np.cos(ctx.heading_error)) * ctx.dt
+        return ctx.speed * math.cos(ctx.heading_error) * ctx.dt
 
 
 class CenterlinePenalty(RewardTerm):
@@ -69,4 +70,6 @@ class ActionRatePenalty(RewardTerm):
     """-||a_t - a_{t-1}||^2: discourages chattering commands."""
 
     def __call__(self, ctx: StepContext) -> float:
-        return -float(np.sum((np.asarray(ctx.action) - np.asarray(ctx.prev_action)) ** 2))
+        # plain floats: two components, where numpy's per-call overhead is most of the cost
+        now, before = np.asarray(ctx.action).tolist(), np.asarray(ctx.prev_action).tolist()
+        return -sum((a - b) ** 2 for a, b in zip(now, before, strict=True))
