@@ -58,10 +58,11 @@ class PlanarRayCaster:
         ).astype(np.int64)
         edge = self.start[self.end] - self.start
         # a segment starting farther than max_range + its length is out of range; when the
-        # whole scene fits within max_range from anywhere, skip the test
+        # whole scene fits within max_range from anywhere, none is (infinite reach)
         self._reach2 = (lidar.max_range + np.hypot(edge[:, 0], edge[:, 1])) ** 2
         extent = self.start.max(axis=0) - self.start.min(axis=0)
-        self._all_in_reach = bool(float(np.hypot(*extent)) < lidar.max_range)
+        if float(np.hypot(*extent)) < lidar.max_range:
+            self._reach2[:] = np.inf
         self.lidar = lidar
         self.beam_tolerance = float(beam_tolerance)
         angles = lidar.angles()
@@ -78,7 +79,7 @@ class PlanarRayCaster:
         out = np.full(self.lidar.beams, self.lidar.max_range)
         offset = self.lidar.offset
         _cast(
-            self.start, self.end, self.normal, self._reach2, self._all_in_reach,
+            self.start, self.end, self.normal, self._reach2,
             x + offset * c, y + offset * s, c, s,
             self._cos, self._sin, self._inv_inc, self._shift, self.beam_tolerance, out,
         )  # fmt: skip
@@ -86,16 +87,14 @@ class PlanarRayCaster:
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _cast(start, end, normal, reach2, all_in_reach, px, py, c, s, cos_b, sin_b, inv_inc, shift,
+def _cast(start, end, normal, reach2, px, py, c, s, cos_b, sin_b, inv_inc, shift,
           tolerance, out):  # fmt: skip
     """Lower `out` (initialised to max_range) to each beam's nearest wall hit from (px, py)."""
     beams = out.shape[0]
     for k in range(start.shape[0]):
         ax, ay = start[k, 0] - px, start[k, 1] - py  # segment start from the sensor
-        if ax * normal[k, 0] + ay * normal[k, 1] <= 0.0:
-            continue  # road side away from the sensor
-        if not all_in_reach and ax * ax + ay * ay >= reach2[k]:
-            continue
+        if ax * normal[k, 0] + ay * normal[k, 1] <= 0.0 or ax * ax + ay * ay >= reach2[k]:
+            continue  # road side away from the sensor, or out of range
         j = end[k]
         bx, by = start[j, 0] - px, start[j, 1] - py
         # Bearings from the heading, computed from the vertex itself so that the two segments
