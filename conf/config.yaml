@@ -12,6 +12,7 @@ defaults:
   - model: cpu
   - encoder: mlp
   - trainer: default
+  - prefill: ftg
   - eval: default
   - logger: tensorboard
   - optional ros: default

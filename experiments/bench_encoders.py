@@ -35,7 +35,7 @@ def parse_args() -> argparse.Namespace:
         "--decoder",
         choices=["scan", "image"],
         default="scan",
-        help="encoder.decoder.target of the image encoders (mlp always decodes the scan)",
+        help="encoder/decoder option of the image encoders (mlp always decodes the scan)",
     )
     p.add_argument(
         "--set", nargs="*", default=[], metavar="KEY=VALUE", help="extra config overrides"
@@ -71,7 +71,7 @@ def measure(name: str, args: argparse.Namespace, torch, act_space) -> tuple:
     B, T = args.batch, args.length
     overrides = [f"encoder={name}", f"model={args.model}", *args.set]
     if name != "mlp":
-        overrides.append(f"encoder.decoder.target={args.decoder}")
+        overrides.append(f"encoder/decoder={args.decoder}")
     cfg = compose(overrides)
     space = observation_space(int(cfg.env.lidar.beams), int(cfg.env.lidar.downsample))
     gen = torch.Generator().manual_seed(0)

@@ -35,9 +35,8 @@ import mujoco
 import numpy as np
 from hydra.utils import instantiate
 from machine import cpu_model  # experiments/machine.py: run as a script from here
-from omegaconf import OmegaConf
 
-from f1exp.config import CONF_DIR, REPO_ROOT
+from f1exp.config import REPO_ROOT, group_option
 from f1exp.envs.factory import build_lidar
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.raycast import RayCaster
@@ -79,12 +78,12 @@ def tracks(names: list[str]) -> dict:
     out = {}
     for name in names:
         if name == "oval":
-            out[name] = instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"))
+            out[name] = instantiate(group_option("track", "oval"))
         elif name == "spielberg":
             if not SPIELBERG.is_file():
                 print(f"note: Spielberg skipped, {SPIELBERG} is absent (GPL data, not in the repo)")
                 continue
-            cfg = OmegaConf.load(CONF_DIR / "track" / "csv.yaml")
+            cfg = group_option("track", "csv")
             cfg.path = str(SPIELBERG)
             out[name] = instantiate(cfg)
         else:
@@ -118,7 +117,7 @@ def centerline_poses(track, count: int) -> np.ndarray:
 def sim_config(backend: str):
     """conf/sim/<name>.yaml for a backend `name` or `name:caster` (sim.lidar_caster=caster)."""
     name, _, caster = backend.partition(":")
-    cfg = OmegaConf.load(CONF_DIR / "sim" / f"{name}.yaml")
+    cfg = group_option("sim", name)
     if caster:
         cfg.lidar_caster = caster
     return cfg, [f"sim={name}"] + ([f"sim.lidar_caster={caster}"] if caster else [])
@@ -156,7 +155,7 @@ def bench_backend(name: str, track, vehicle, lidar: LidarSensor, args) -> dict:
 
 
 def bench_rays(track, lidar: LidarSensor, args) -> list[tuple]:
-    cfg = OmegaConf.load(CONF_DIR / "sim" / "mujoco.yaml")
+    cfg = group_option("sim", "mujoco")
     rows = []
     poses = centerline_poses(track, SCAN_POSES)
     for geoms in args.ray_geoms:
@@ -199,7 +198,7 @@ def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
 def bench_workers(overrides: list[str], args, workers: int) -> float:
     """Env steps per wall second of `workers` envs in worker processes (autoreset inside)."""
     from f1exp.config import compose
-    from f1exp.vector import make_vector_env
+    from f1exp.envs.vector import make_vector_env
 
     envs = make_vector_env(compose(overrides), workers, "process")
     rng = np.random.default_rng(0)
@@ -233,10 +232,10 @@ def main() -> None:
     )
     args = parser.parse_args()
 
-    env_cfg = OmegaConf.load(CONF_DIR / "env" / "default.yaml")
+    env_cfg = group_option("env", "default")
     env_cfg.lidar.noise_std = 0.0
     lidar = build_lidar(env_cfg)
-    vehicle = instantiate(OmegaConf.load(CONF_DIR / "vehicle" / "f1tenth.yaml"))
+    vehicle = instantiate(group_option("vehicle", "f1tenth"))
     print(f"machine: {machine()}")
     print(f"LiDAR: {lidar.beams} beams, fov {lidar.fov} rad, max range {lidar.max_range} m")
     print("steps/s: control steps (step + scan) per CPU second / per wall second; scan and")

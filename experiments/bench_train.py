@@ -79,14 +79,15 @@ def main() -> None:
         }
     )
     act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-    agent_cfg = OmegaConf.merge(
-        OmegaConf.load(REPO / "conf/agent/dreamer.yaml"), OmegaConf.from_dotlist(args.agent_set)
-    )
-    encoder_cfg = OmegaConf.load(REPO / "conf/encoder/mlp.yaml")
-    models = {name: OmegaConf.load(REPO / f"conf/model/{name}.yaml") for name in args.presets}
+    from f1exp.config import compose, group_option
+
+    base = compose(["agent=dreamer", "encoder=mlp"])
+    agent_cfg = OmegaConf.merge(base.agent, OmegaConf.from_dotlist(args.agent_set))
+    encoder_cfg = base.encoder
+    models = {name: group_option("model", name) for name in args.presets}
     if args.set:
         models["custom"] = OmegaConf.merge(
-            OmegaConf.load(REPO / "conf/model/cpu.yaml"), OmegaConf.from_dotlist(args.set)
+            group_option("model", "cpu"), OmegaConf.from_dotlist(args.set)
         )
 
     B, T = args.batch, args.length

@@ -43,8 +43,15 @@ def read_scalars(run: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
 
 
 def group_of(run: Path, key: str | None) -> str:
+    """The run's value of `key`: a config group's choice (`encoder`, as the run's
+    .hydra/hydra.yaml records it) or any config key (`trainer.train_ratio`)."""
     if key is None:
         return run.name
+    hydra_file = run / ".hydra" / "hydra.yaml"
+    if "." not in key and hydra_file.exists():
+        choice = OmegaConf.select(OmegaConf.load(hydra_file), f"hydra.runtime.choices.{key}")
+        if choice is not None:
+            return str(choice)
     cfg = OmegaConf.load(run / ".hydra" / "config.yaml")
     return str(OmegaConf.select(cfg, key))
 
@@ -78,7 +85,9 @@ def plot(runs: list[Path], group: str | None, out: Path, tags=TAGS) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("paths", nargs="+", type=Path)
-    ap.add_argument("--group", default=None, help="config key to group runs by, e.g. encoder.name")
+    ap.add_argument(
+        "--group", default=None, help="config group (encoder) or key (trainer.train_ratio)"
+    )
     ap.add_argument("--out", type=Path, default=Path("curves.png"))
     args = ap.parse_args()
     runs = find_runs(args.paths)

@@ -13,8 +13,7 @@ trainer:
   num_envs: 2
   train_ratio: 64
   train_after: 100
-  prefill:
-    steps: 200
+  prefill_steps: 200
   log_every: 100
   eval_every: 200
   checkpoint_every: 200

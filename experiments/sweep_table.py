@@ -1,6 +1,6 @@
 """A sweep's result table (markdown) from its runs' TensorBoard events, grouped by a config key.
 
-    uv run python experiments/sweep_table.py runs/train/multirun/DATE [...] --group encoder.name
+    uv run python experiments/sweep_table.py runs/train/multirun/DATE [...] --group encoder
 
 Per run: env steps to the first collision-free evaluation lap, the last evaluation's progress
 and lap time, the mean training-episode progress over the last `--tail` env steps, updates per
@@ -89,7 +89,7 @@ def table(rows: dict[str, list[dict]]) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("paths", nargs="+", type=Path)
-    ap.add_argument("--group", default="encoder.name", help="config key to group runs by")
+    ap.add_argument("--group", default="encoder", help="config group or key to group runs by")
     ap.add_argument("--tail", type=int, default=5000, help="env steps for episode progress")
     args = ap.parse_args()
     runs = find_runs(args.paths)

@@ -28,3 +28,12 @@ def compose(overrides: Sequence[str] = ()) -> DictConfig:
         return hydra_compose(config_name="config", overrides=list(overrides))
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
         return hydra_compose(config_name="config", overrides=list(overrides))
+
+
+def group_option(group: str, option: str, *overrides: str) -> DictConfig:
+    """The node of one option of a config group (`group_option("track", "oval")`), composed as
+    the entry points compose it (its defaults list applied, interpolations resolved), editable."""
+    from omegaconf import OmegaConf
+
+    node = compose([f"{group}={option}", *overrides])[group]
+    return OmegaConf.create(OmegaConf.to_container(node, resolve=True))

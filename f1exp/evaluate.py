@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 from pathlib import Path
 
 import hydra
@@ -18,66 +17,27 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from f1exp.config import CONF_DIR, set_search_root
-from f1exp.drivers import build_policy
-from f1exp.envs.factory import build_env, build_track
-from f1exp.rollout import evaluation_config, run_episode, summarize
-from f1exp.vector import make_vector_env
-from f1exp.vector_rollout import run_vector_episodes
 
 log = logging.getLogger(__name__)
 
 
-def run_episodes(cfg: DictConfig) -> tuple[object, list]:
-    """(track, EpisodeResults) of cfg.eval.episodes episodes, in one env or cfg.eval.num_envs."""
-    count, num_envs = int(cfg.eval.episodes), int(cfg.eval.num_envs)
-    if num_envs < 1:
-        raise ValueError(f"eval.num_envs must be >= 1, got {num_envs}")
-    if num_envs == 1:
-        env = build_env(cfg)
-        policy = build_policy(cfg, env.observation_space)
-        episodes = [run_episode(env, policy, seed=int(cfg.seed) + k) for k in range(count)]
-        env.close()
-        return env.track, episodes
-    if cfg.track.get("new_each_episode", False):
-        raise ValueError(
-            "eval.num_envs > 1 needs one track for all episodes: set track.new_each_episode=false"
-        )
-    envs = make_vector_env(cfg, num_envs, str(cfg.eval.workers))
-    policies = [build_policy(cfg, envs.single_observation_space) for _ in range(num_envs)]
-    per_env = math.ceil(count / num_envs)
-    try:
-        got = run_vector_episodes(envs, policies, per_env, seed=int(cfg.seed))
-    finally:
-        envs.close()
-    # episode k is env k % num_envs's (k // num_envs)-th: the first num_envs match the sequential
-    episodes = [got[k % num_envs][k // num_envs] for k in range(count)]
-    return build_track(cfg.track), episodes
-
-
 def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
+    from f1exp.evaluation import evaluation_config, run_episodes, summarize
+
     cfg = evaluation_config(cfg)
     track, episodes = run_episodes(cfg)
     for k, result in enumerate(episodes):
+        laps = [round(t, 2) for t in result.lap_times]
         log.info(
             "episode %d: laps %d, lap times %s, progress %.3f, collision %s, %d steps",
-            k,
-            result.laps,
-            [round(t, 2) for t in result.lap_times],
-            result.progress,
-            result.collision,
-            result.steps,
+            *(k, result.laps, laps, result.progress, result.collision, result.steps),
         )
         if cfg.eval.render_png:
             from f1exp.sim.render import save_trajectory_png
 
-            save_trajectory_png(
-                track,
-                result.trajectory,
-                result.speeds,
-                out_dir / f"trajectory_{k}.png",
-                title=f"{cfg.agent.name} on {track.name}: {result.laps} laps "
-                f"{[round(t, 2) for t in result.lap_times]} s",
-            )
+            title = f"{cfg.agent.name} on {track.name}: {result.laps} laps {laps} s"
+            png = out_dir / f"trajectory_{k}.png"
+            save_trajectory_png(track, result.trajectory, result.speeds, png, title=title)
     results = {"episodes": [e.to_json() for e in episodes], "summary": summarize(episodes)}
     (out_dir / "results.json").write_text(json.dumps(results, indent=2))
     log.info("summary: %s", results["summary"])

@@ -1,63 +1,85 @@
-"""Every option of every config group composes, and the objects it names instantiate."""
+"""Every option of every config group (nested groups too) composes, and the objects it names
+instantiate and work."""
 
 from pathlib import Path
 
+import gymnasium as gym
+import numpy as np
 import pytest
+import torch
 from hydra.utils import instantiate
 
 from f1exp.config import CONF_DIR, compose
 
-GROUPS = sorted(p.name for p in CONF_DIR.iterdir() if p.is_dir() and p.name != "hydra")
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "tracks" / "f1tenth_racetracks"
 SPIELBERG = SHARED / "Spielberg_centerline.csv"
-# Options that need a value the user must give.
-EXTRA = {("track", "csv"): [f"track.path={SPIELBERG}"]}
+# Options that need a value the user must give, or a partner option to make sense.
+EXTRA = {
+    ("track", "csv"): [f"track.path={SPIELBERG}"],
+    ("encoder/decoder", "image"): ["encoder=cnn_polar"],
+}
 NEEDS_SHARED = {("track", "csv")}
+# Nested groups merged into their parent's node are overridden with their package.
+OVERRIDE = {"track/geometry": "track/geometry@track"}
 
 
 def options():
-    for group in GROUPS:
-        for f in sorted((CONF_DIR / group).glob("*.yaml")):
+    for folder in sorted(p for p in CONF_DIR.rglob("*") if p.is_dir()):
+        group = folder.relative_to(CONF_DIR).as_posix()
+        if group.split("/")[0] == "hydra":
+            continue
+        for f in sorted(folder.glob("*.yaml")):
             yield group, f.stem
 
 
+def space(cfg):
+    from f1exp.sensors.observation import observation_space
+
+    return observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+
+
 @pytest.mark.parametrize(("group", "option"), list(options()))
-def test_option_composes_and_instantiates(group, option):
+def test_option_composes_and_instantiates(group, option, tmp_path):
     if (group, option) in NEEDS_SHARED and not SHARED.is_dir():
         pytest.skip(f"{SHARED} absent: the csv track option needs a real circuit file")
-    cfg = compose([f"{group}={option}", *EXTRA.get((group, option), [])])
-    assert cfg[group] is not None
-    if group in ("track", "sim", "env", "reward", "vehicle"):
+    key = OVERRIDE.get(group, group)
+    cfg = compose([f"{key}={option}", *EXTRA.get((group, option), [])])
+    top = group.split("/")[0]
+    assert cfg[top] is not None
+    torch.set_num_threads(1)
+    if top in ("track", "sim", "env", "reward", "vehicle"):
         from f1exp.envs.factory import build_env
 
-        if group == "sim" and option == "ros":
+        if top == "sim" and option == "ros":
             pytest.skip("sim=ros needs a running simulator; tested in tests/ros")
         env = build_env(cfg)
         obs, info = env.reset(seed=0)
         assert env.observation_space.contains(obs)
         env.close()
-    elif group in ("agent",) and option == "ftg":
-        from f1exp.drivers import build_policy
-        from f1exp.sensors.observation import observation_space
+    elif top == "agent" and option == "ftg":
+        from f1exp.agents.build import build_policy
 
-        space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
-        build_policy(cfg, space)
-    elif group in ("model", "encoder", "agent"):
-        import torch
+        action = build_policy(cfg, space(cfg)).act(space(cfg).sample())
+        assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
+    elif top == "prefill":
+        from f1exp.agents.build import make_policy, policy_context
 
+        context = policy_context(cfg, space(cfg), rng=np.random.default_rng(0))
+        action = make_policy(cfg.prefill, context).act(space(cfg).sample())
+        assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
+    elif top in ("model", "encoder", "agent"):
         from f1exp.dreamer import build_agent
-        from f1exp.sensors.observation import observation_space
 
-        torch.set_num_threads(1)
-        import gymnasium as gym
-        import numpy as np
-
-        space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
         act = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-        agent = build_agent(cfg, space, act, torch.device("cpu"))
+        agent = build_agent(cfg, space(cfg), act, torch.device("cpu"))
         assert sum(p.numel() for p in agent.parameters()) > 0
-    elif "_target_" in cfg[group]:
-        instantiate(cfg[group])
+    elif top == "logger":
+        logger = instantiate(cfg.logger)(run_dir=tmp_path, total_steps=10)
+        logger.scalar("test/value", 1.0, 0)
+        logger.close()
+        assert any((tmp_path / cfg.logger.dir).iterdir())
+    elif "_target_" in cfg[top]:
+        instantiate(cfg[top])
 
 
 def test_experiments_and_sweeps_are_on_the_search_path():
@@ -70,3 +92,17 @@ def test_invalid_option_names_the_group():
 
     with pytest.raises(MissingConfigException, match="track"):
         compose(["track=nonexistent"])
+
+
+def test_shared_nodes_are_written_once():
+    """The walls both backends cast at, the track geometry keys and the car's body come from
+    one file each (defaults lists), so they cannot drift apart."""
+    mujoco, single = compose(["sim=mujoco"]).sim, compose(["sim=single_track"]).sim
+    assert mujoco.walls == single.walls
+    geometry = {k for k in compose(["track=oval"]).track if k not in ("_target_",)}
+    for option in ("random", "csv"):
+        assert geometry - {"straight_length", "radius", "width"} <= set(
+            compose([f"track={option}"]).track
+        )
+    vehicle = instantiate(compose([]).vehicle)
+    assert vehicle.body_offset == pytest.approx(vehicle.wheelbase / 2)

@@ -79,7 +79,7 @@ def test_smoke_writes_required_tensorboard_tags_and_checkpoint(smoke_run):
 def test_short_smoke_runs_per_image_encoder_and_with_workers(overrides, tmp_path):
     """The whole trainer once per LiDAR-image encoder (the smoke run above is the MLP's), and
     with worker processes, cut to 200 env steps: prefill, updates, evaluation, checkpoint."""
-    short = ["trainer.steps=200", "trainer.prefill.steps=100", "trainer.eval_every=200"]
+    short = ["trainer.steps=200", "trainer.prefill_steps=100", "trainer.eval_every=200"]
     short += ["trainer.train_ratio=16"]  # 25 updates
     run(train_cmd(tmp_path, *overrides, *short))
     acc = scalars(tmp_path)

@@ -12,7 +12,7 @@ import pytest
 
 from f1exp.config import compose
 from f1exp.envs.factory import build_env
-from f1exp.vector import THREAD_VARIABLES, WorkerError, WorkerVectorEnv, make_vector_env
+from f1exp.envs.vector import THREAD_VARIABLES, WorkerError, WorkerVectorEnv, make_vector_env
 
 # Env factories defined here travel to the spawned workers by value, not by module name.
 cloudpickle.register_pickle_by_value(sys.modules[__name__])
@@ -132,9 +132,8 @@ def test_a_hanging_worker_times_out(cfg):
 
 
 def test_vector_evaluation_repeats_sequential_episodes(cfg):
-    from f1exp.drivers import build_policy
-    from f1exp.rollout import run_episode
-    from f1exp.vector_rollout import run_vector_episodes
+    from f1exp.agents.build import build_policy
+    from f1exp.evaluation import run_episode, run_vector_episodes
 
     ftg = compose([*OVERRIDES, "agent=ftg", "env.time_limit=1.0"])
     envs = make_vector_env(ftg, 2, "none")

@@ -3,6 +3,13 @@
 # The train ratio (replayed steps per env step) is trainer.train_ratio; f1exp.dreamer.Ratio turns
 # it into updates: train_ratio / (replay.batch x replay.length) per env step.
 name: dreamer
+learner:                # what f1exp-train trains (the trainer adds obs_space, act_space, device)
+  _target_: f1exp.dreamer.agent.DreamerAgent
+  _partial_: true
+policy:                 # what f1exp-eval and f1exp-drive drive with: the checkpoint's agent
+  _target_: f1exp.dreamer.policy.DreamerPolicy.from_checkpoint
+  _partial_: true
+  path: ${checkpoint}
 replay:
   capacity: 1000000     # stored env steps over all env streams (oldest dropped first)
   batch: 16             # sequences per update
@@ -35,6 +42,10 @@ actent: 3.0e-4          # entropy bonus of the actor
 # the imagined return through the frozen world model (DreamerV3's first release for continuous
 # actions, DreamerV1/V2), far lower variance, and what learns within a CPU budget here.
 actor_grad: backprop
+# backprop only: false = the actor reads imagined states under stop-gradient, actor(sg(feat)), as
+# DreamerV3's first release and NM512; true = the gradient also flows through the actor's input
+# into earlier imagined steps
+actor_input_grad: false
 slowreg: 1.0            # critic regulariser towards the slow critic's prediction
 slowtar: false          # reference: returns bootstrap from the fast critic; true = slow critic
 slow_critic: {rate: 0.02, every: 1}

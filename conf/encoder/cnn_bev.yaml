@@ -5,7 +5,13 @@
 # lands in its pixel (`hit`); with ray_fill, pixels whose centres lie before the hit in their
 # beam's angular sector are `free`; everything else is `unknown`. Hits outside the grid are dropped.
 # Tokens = flattened CNN features ++ MLP(symlog(speed, steering, prev_action)) of model.enc_units.
-name: cnn_bev
+defaults:
+  - decoder: scan       # scan (recommended: what encoder=mlp does, so the encoders differ only in
+                        # what they see) | image (a transposed-conv decoder of this raster)
+  - _self_
+
+_target_: f1exp.dreamer.lidar_encoders.BirdsEyeCNNEncoder
+_partial_: true         # the world model adds obs_space, units (model.enc_units), norm, act, eps
 lidar_key: lidar
 lidar: ${env.lidar}     # beam geometry: beams, fov, downsample, max_range, offset
 image:
@@ -29,10 +35,3 @@ vector:                 # the other 1-D keys, as encoder=mlp treats them
   layers: 3
   symlog: true
   keys: null            # null = every 1-D observation key except lidar_key
-decoder:
-  # scan: the MLP decoder predicts symlog(scan) and the other keys (symlog MSE; recommended,
-  #       what encoder=mlp does, so the encoders differ only in what they see).
-  # image: a transposed-conv decoder predicts this grid (image_loss summed over pixels), the MLP
-  #       decoder the other keys.
-  target: scan
-  image_loss: bce       # target=image only: bce (logits, soft targets) | mse

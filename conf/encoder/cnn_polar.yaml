@@ -4,7 +4,13 @@
 # uniform in range / max_range; `free` before the beam's hit bin, `hit` in it, `occluded` behind;
 # a max-range reading (no return) is free all along. Image (1, bins, L) = (1, 64, 108) by default.
 # Tokens = flattened CNN features ++ MLP(symlog(speed, steering, prev_action)) of model.enc_units.
-name: cnn_polar
+defaults:
+  - decoder: scan       # scan (recommended: what encoder=mlp does, so the encoders differ only in
+                        # what they see) | image (a transposed-conv decoder of this raster)
+  - _self_
+
+_target_: f1exp.dreamer.lidar_encoders.PolarCNNEncoder
+_partial_: true         # the world model adds obs_space, units (model.enc_units), norm, act, eps
 lidar_key: lidar
 lidar: ${env.lidar}     # beam geometry: beams, fov, downsample, max_range, offset
 image:
@@ -21,10 +27,3 @@ vector:                 # the other 1-D keys, as encoder=mlp treats them
   layers: 3
   symlog: true
   keys: null            # null = every 1-D observation key except lidar_key
-decoder:
-  # scan: the MLP decoder predicts symlog(scan) and the other keys (symlog MSE; recommended,
-  #       what encoder=mlp does, so the encoders differ only in what they see).
-  # image: a transposed-conv decoder predicts this polar image (image_loss summed over pixels),
-  #       the MLP decoder the other keys.
-  target: scan
-  image_loss: bce       # target=image only: bce (logits, soft targets) | mse

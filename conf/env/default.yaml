@@ -17,6 +17,9 @@ start:
   s: 0.0               # m along the centerline
   lateral: 0.0         # m, > 0 = left of the centerline
   speed: 0.0           # m/s at reset
+# Rebuild the track every episode from its config with seed = the episode's seed (track=random:
+# a new random track each time; a track without a seed is rebuilt the same).
+new_track_each_episode: false
 terminate_on_collision: true
 time_limit: 60.0       # s of simulated time before truncation
 max_laps: null         # truncate after this many completed laps (null: never)

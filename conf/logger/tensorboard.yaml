@@ -1,3 +1,6 @@
-# TensorBoard event files under <run dir>/tb
+# TensorBoard event files under <run dir>/<dir> (f1exp/training/tensorboard.py), and the console
+# progress bar. The trainer adds run_dir, total_steps and start_step.
+_target_: f1exp.training.tensorboard.TensorBoardLogger
+_partial_: true
 dir: tb
 flush_secs: 10

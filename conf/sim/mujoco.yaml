@@ -1,5 +1,9 @@
 # sim=mujoco: the car as a MuJoCo rigid body on sphere wheels (f1exp/sim/mujoco_backend.py).
 # The env calls this partial with track=, vehicle=, lidar=.
+defaults:
+  - walls: default   # the shared scene's walls: conf/sim/walls/default.yaml
+  - _self_
+
 _target_: f1exp.sim.mujoco_backend.MujocoBackend
 _partial_: true
 timestep: 0.005          # s per physics step: divides 20, 25 and 40 Hz; paths within cm of 2 ms
@@ -8,13 +12,6 @@ integrator: implicitfast # MuJoCo integrator: joint damping and velocity servo i
 gravity: 9.81            # m/s^2
 lidar_height: 0.1        # m above the ground (below walls.height)
 lidar_near_range: 5.0    # m: first ray pass's cutoff, a second takes the rest (null: one pass)
-walls:
-  _target_: f1exp.sim.scene.WallSpec
-  height: 0.3            # m
-  thickness: 0.05        # m, behind the road edge; > car travel per timestep (10 m/s at 5 ms)
-  ray_geoms: mesh        # mesh: ray-only triangle strips (faster, bench_sim); box: the contact pieces
-  segments_per_mesh: 10  # wall segments per ray mesh
-  friction: 0.5          # car body against wall
 car:
   _target_: f1exp.sim.mujoco_car.CarSpec
   track_width: 0.26      # m between wheel centres (Traxxas-based F1TENTH chassis, approx.)
@@ -23,7 +20,6 @@ car:
   knuckle_mass: 0.02     # kg each, part of vehicle.m
   body_height: 0.1       # m, collision box of the footprint (vehicle.length x vehicle.width)
   ground_clearance: 0.02 # m under that box
-  footprint_offset: 0.1651  # m from base_link (rear axle) to the footprint centre: wheelbase / 2
   steer_kp: 20.0         # N m/rad, steering servo stiffness
   steer_damping: 0.35    # N m s/rad on each steering hinge: just over critical, no overshoot
   steer_armature: 0.001  # kg m^2 on each steering hinge (servo and linkage inertia)

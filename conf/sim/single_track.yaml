@@ -1,6 +1,10 @@
 # sim=single_track: CommonRoad single-track dynamics (as f1tenth_gym) on the shared MuJoCo walls:
 # the same LiDAR ray casting and wall contacts as sim=mujoco, a different car model.
 # See f1exp/sim/single_track.py, dynamics.py, controllers.py.
+defaults:
+  - walls: default   # the shared scene's walls: conf/sim/walls/default.yaml
+  - _self_
+
 _target_: f1exp.sim.single_track.SingleTrackBackend
 _partial_: true
 dt: 0.01                 # s per RK4 physics step (f1tenth_gym); RK4 is stable up to ~0.012 s at 0.5 m/s
@@ -19,12 +23,3 @@ lidar_near_range: 5.0    # m: first mj_multiRay pass's cutoff (f1exp.sim.raycast
 # 1e-4 m of mujoco's scan;
 # mujoco: mj_multiRay on the shared ray scene, as sim=mujoco
 lidar_caster: planar
-walls:                   # the shared scene's walls: keep equal to conf/sim/mujoco.yaml (parity)
-  _target_: f1exp.sim.scene.WallSpec
-  height: 0.3            # m
-  thickness: 0.05        # m, behind the road edge
-  ray_geoms: mesh        # mesh: ray-only triangle strips; box: the contact pieces
-  segments_per_mesh: 10  # wall segments per ray mesh
-  friction: 0.5          # unused here (no contact forces), required by the scene
-footprint:
-  center_offset: 0.1651  # m from base_link forward to the body box's centre: wheelbase / 2

@@ -1,13 +1,10 @@
 # An oval: two straights joined by semicircles, driven counter-clockwise; s = 0 is the middle of
 # the bottom straight. straight_length 0 gives a circle.
+defaults:
+  - geometry@_here_: default   # walls and projection: conf/track/geometry/
+  - _self_
+
 _target_: f1exp.tracks.oval
 straight_length: 20.0  # m, length of each straight
 radius: 5.0  # m, centerline radius of the semicircles
 width: 2.2  # m, full road width (the real F1TENTH circuits: 2.2 m)
-spacing: 0.25  # m between centerline vertices
-width_tolerance: 0.05  # allowed fractional shortfall of a wall's distance at trimmed corners
-# where another part of the track is h metres away along the normal (a hairpin's legs), each
-# side of the road takes at most gap_share * h: a divider of (1 - 2 gap_share) h stays between
-gap_share: 0.4
-min_half_width: 0.3  # m, narrowest a side may become that way (the car is 0.31 m wide)
-project_window: 3.0  # m of arc each side of a hint that project(xy, hint=s) searches

@@ -18,3 +18,4 @@ v_min: -5.0
 v_max: 20.0
 width: 0.31
 length: 0.58
+body_offset: 0.1651  # m, rear axle to the body centre: half the wheelbase (lf + lr) / 2

@@ -13,17 +13,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from f1exp.agents.actions import ActionScaler
-from f1exp.agents.policy import Policy
-from f1exp.sensors.lidar import LidarSensor
+from f1exp.agents.policy import Policy, PolicyContext
 
 
 class FollowTheGap(Policy):
+    """conf/agent/ftg.yaml: `policy` holds the settings below; `context` the beam geometry."""
+
     def __init__(
         self,
-        lidar: LidarSensor,
-        downsample: int,
-        actions: ActionScaler,
+        context: PolicyContext,
         field_of_view: float,
         bubble_radius: float,
         disparity_threshold: float,
@@ -35,12 +33,13 @@ class FollowTheGap(Policy):
         corner_slowdown: float,
         brake_distance: float,
     ) -> None:
+        lidar, downsample = context.lidar, context.downsample
         beams = lidar.beams // downsample
         # Centre angle of each min-pooled group of `downsample` raw beams.
         raw = lidar.angles()
         self.angles = raw[: beams * downsample].reshape(beams, downsample).mean(axis=1)
         self.max_range = lidar.max_range
-        self.actions = actions
+        self.actions = context.actions
         self.forward = np.abs(self.angles) <= 0.5 * field_of_view
         self.bubble_radius = bubble_radius
         self.disparity_threshold = disparity_threshold

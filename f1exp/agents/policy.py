@@ -3,8 +3,14 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from dataclasses import dataclass
 
+import gymnasium as gym
 import numpy as np
+from omegaconf import DictConfig
+
+from f1exp.envs.actions import ActionScaler
+from f1exp.sensors.lidar import LidarSensor
 
 
 class Policy(ABC):
@@ -25,3 +31,17 @@ class Policy(ABC):
         """Do now the part of the next `act` that needs no observation (the ROS node calls it
         after publishing, so that the next scan's answer has less to compute). Optional: `act`
         gives the same result with or without it."""
+
+
+@dataclass(frozen=True)
+class PolicyContext:
+    """What the caller that builds a policy knows (f1exp-eval, the trainer, the ROS node):
+    every policy config node is a `_partial_` whose factory takes this as `context`."""
+
+    observation_space: gym.spaces.Dict
+    lidar: LidarSensor  # the beam geometry the observations come from
+    downsample: int  # raw beams per observed beam (min-pooled)
+    actions: ActionScaler  # normalised action <-> (steering angle, target speed)
+    env: DictConfig  # the env settings it drives under (a checkpoint checks its own against them)
+    device: str = "cpu"  # torch device, for learned policies
+    rng: np.random.Generator | None = None  # for stochastic policies; shared when given

@@ -2,8 +2,8 @@
 
 Trainer API
 -----------
-    agent = build_agent(cfg, obs_space, act_space, device)   # cfg has agent / model / encoder
-                                                              # (+ env.lidar for image encoders)
+    agent = build_agent(cfg, obs_space, act_space, device)   # the learner agent.learner names
+                                                              # (cfg: agent / model / encoder)
     print(param_summary(agent))                               # world model / actor / critic
     state = agent.initial_state(num_envs)
     action, state = agent.policy(obs, state, is_first, explore=True)
@@ -30,10 +30,14 @@ Trainer API
   (updates skipped because the loss or a gradient was not finite; weights are then untouched),
   train/updates, train/step_seconds.
 
-Encoders (`encoder=` group): mlp (encoders.py) and the LiDAR image encoders cnn_polar, cnn_bev,
-conv1d (lidar_encoders.py: the scan rasterised in torch by lidar_images.py, a DreamerV3 CNN from
-cnn.py); their configs read ${env.lidar} and ${model.cnn_depth}, and their `decoder` node picks
-the reconstruction (decoders.build_decoder: the scan by the MLP decoder, or the image).
+Encoders (`encoder=` group, each a `_target_`): mlp (encoders.py) and the LiDAR image encoders
+cnn_polar, cnn_bev, conv1d (lidar_encoders.py: the scan rasterised in torch by lidar_images.py,
+a DreamerV3 CNN from cnn.py); their configs read ${env.lidar} and ${model.cnn_depth}, and their
+`decoder` node (`encoder/decoder=scan|image`) names the reconstruction (decoders.py,
+lidar_decoders.py).
+
+Checkpoints (checkpoint.py): written atomically, read with errors naming the file; `DreamerPolicy`
+(policy.py) drives with a checkpoint's agent one observation at a time.
 
 Replay (f1exp.dreamer.replay): `Replay.from_config(cfg.agent.replay, obs_space, act_space,
 num_envs)`, `replay.add(step)` with every batch field above shaped (num_envs, ...),
@@ -41,8 +45,7 @@ num_envs)`, `replay.add(step)` with every batch field above shaped (num_envs, ..
 updates due now. Both have state_dict() / load_state_dict() for checkpoints.
 """
 
-from . import lidar_encoders  # noqa: F401  (registers encoder=cnn_polar | cnn_bev | conv1d)
-from .agent import DreamerAgent, PolicyState, build_agent, param_summary, parameter_counts
+from .agent import DreamerAgent, PolicyState, build_agent, param_summary
 from .replay import Ratio, Replay
 
 __all__ = [
@@ -50,7 +53,6 @@ __all__ = [
     "PolicyState",
     "build_agent",
     "param_summary",
-    "parameter_counts",
     "Ratio",
     "Replay",
 ]

@@ -9,12 +9,13 @@ from typing import Any, NamedTuple
 import gymnasium as gym
 import numpy as np
 import torch
+from hydra.utils import instantiate
 from torch import nn
 
 from .behavior import ActorCritic
-from .config import parse
 from .cpu_memory import retain_freed_memory
 from .optim import LaProp, count_params
+from .settings import node, settings
 from .world_model import WorldModel
 
 COMPUTE_DTYPES = {"float32": torch.float32, "bfloat16": torch.bfloat16}
@@ -32,10 +33,20 @@ class DreamerAgent:
     """See f1exp/dreamer/__init__.py for the contract."""
 
     def __init__(
-        self, obs_space: gym.spaces.Dict, act_dim: int, cfg: Any, device: torch.device | str = "cpu"
+        self,
+        obs_space: gym.spaces.Dict,
+        act_space: gym.spaces.Box,
+        cfg: Any,
+        device: torch.device | str = "cpu",
     ):
-        agent, model, encoder = parse(cfg)
-        self.cfg, self.model_cfg = agent, model
+        """`cfg`: the root config (its `agent`, `model` and `encoder` nodes)."""
+        if not isinstance(act_space, gym.spaces.Box) or len(act_space.shape) != 1:
+            raise ValueError(f"DreamerAgent needs a 1-D Box action space, got {act_space}")
+        if not (np.allclose(act_space.low, -1.0) and np.allclose(act_space.high, 1.0)):
+            raise ValueError(f"actions must be normalised to [-1, 1], got {act_space}")
+        act_dim = act_space.shape[0]
+        agent, model, encoder = settings(cfg, "agent"), settings(cfg, "model"), node(cfg, "encoder")
+        self.cfg = agent
         self.device = torch.device(device)
         self.obs_keys = sorted(obs_space.spaces)
         self.act_dim = act_dim
@@ -43,19 +54,7 @@ class DreamerAgent:
         self.ac = ActorCritic(self.wm.rssm.feat_dim, act_dim, agent, model.units)
         self.modules = nn.ModuleDict(dict(wm=self.wm, ac=self.ac)).to(self.device)
         self.wm.twohot.to(self.device)
-        o = agent.opt
-        self.opt = LaProp(
-            self.param_groups(),
-            o.lr,
-            o.eps,
-            o.beta1,
-            o.beta2,
-            o.warmup,
-            o.clip,
-            o.agc,
-            o.agc_pmin,
-            o.max_norm,
-        )
+        self.opt = LaProp(self.param_groups(), **agent.opt)
         self.updates = 0
         self.nonfinite_skips = 0
         if agent.compute_dtype not in COMPUTE_DTYPES:
@@ -217,17 +216,13 @@ def build_agent(
     act_space: gym.spaces.Box,
     device: torch.device | str = "cpu",
 ) -> DreamerAgent:
-    """The agent for a root config with `agent`, `model` and `encoder` nodes."""
-    if not isinstance(act_space, gym.spaces.Box) or len(act_space.shape) != 1:
-        raise ValueError(f"DreamerAgent needs a 1-D Box action space, got {act_space}")
-    if not (np.allclose(act_space.low, -1.0) and np.allclose(act_space.high, 1.0)):
-        raise ValueError(f"actions must be normalised to [-1, 1], got {act_space}")
-    return DreamerAgent(obs_space, act_space.shape[0], cfg, device)
-
-
-def parameter_counts(agent: DreamerAgent) -> dict[str, int]:
-    """{world_model, actor, critic}: trainable parameters of each part."""
-    return agent.param_counts()
+    """The learner `agent.learner` names (conf/agent/dreamer.yaml), for a root config with
+    `agent`, `model` and `encoder` nodes."""
+    learner = node(cfg, "agent").get("learner")
+    if learner is None:
+        raise KeyError("agent.learner is missing: this agent has nothing to train")
+    factory = instantiate(learner)
+    return factory(obs_space=obs_space, act_space=act_space, cfg=cfg, device=device)
 
 
 def param_summary(agent: DreamerAgent) -> str:

@@ -2,11 +2,17 @@
 `repl_loss`, `lambda_return`).
 
 - Imagination starts from every posterior state of the replayed batch (or its last `imag_last`
-  steps), rolls the prior `imag_length` steps with the actor, without gradient through the model.
+  steps) and rolls the prior `imag_length` steps with the actor.
 - Lambda-returns bootstrap from the critic (the fast one, reference `slowtar: False`).
-- The actor's advantage is (R - v) / max(1, S), S an EMA of the 5-95 percentile range of R; the
-  loss is REINFORCE, -(log pi(a) sg(adv) + actent H[pi]), weighted by the cumulative continue
-  probability, also for continuous actions (as the reference).
+- The actor's advantage is (R - v) / max(1, S), S an EMA of the 5-95 percentile range of R,
+  weighted by the cumulative continue probability, with the entropy bonus actent H[pi]. Two
+  estimators (agent.actor_grad):
+  - backprop (the default): maximise the return itself, -(R - v) / max(1, S) - actent H[pi],
+    its gradient through the frozen world model into the reparameterised actions (DreamerV1/V2,
+    and DreamerV3's first release for continuous actions); the actor reads the imagined states
+    under stop-gradient, actor(sg(s)), as that release (agent.actor_input_grad=false);
+  - reinforce (the current reference for every action type): -(log pi(a) sg(adv) + actent H),
+    imagination without any gradient.
 - The critic (twohot) regresses R and is regularised towards a slow EMA copy's prediction; the
   replayed-value loss also regresses lambda-returns of the real sequences that bootstrap from
   the imagined returns of their states.
@@ -144,8 +150,13 @@ class ActorCritic(nn.Module):
         feat (H+1, N, F) and actions (H, N, A), time-major; with `grad` the samples are
         reparameterised and the states differentiable in them (dynamics backpropagation)."""
 
+        # The reference's first release reads the actor's input under stop-gradient
+        # (`actor(sg(feat))`): the return's gradient reaches the actor only through the action
+        # it chose at each step, not through its input into earlier steps' actions.
+        sg_input = not self.cfg.actor_input_grad
+
         def policy(feat: torch.Tensor) -> torch.Tensor:
-            mean, std = self.actor.dist(feat)
+            mean, std = self.actor.dist(feat.detach() if sg_input else feat)
             return mean + std * torch.randn_like(mean)
 
         return wm.rssm.imagine(deter, stoch, policy, self.cfg.imag_length, grad=grad)

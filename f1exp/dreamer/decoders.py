@@ -1,6 +1,7 @@
 """Vector decoder: the model state predicts symlog(observation) of each key, trained by
 squared error summed over that key's dimensions (reference `symlog_mse` output).
-`build_decoder` picks it or the LiDAR image decoder from the encoder config's `decoder` node."""
+`build_decoder` builds the one the encoder config's `decoder` node names (conf/encoder/decoder/:
+this one, or the LiDAR image decoder of lidar_decoders.py)."""
 
 from __future__ import annotations
 
@@ -8,11 +9,12 @@ from collections.abc import Mapping
 
 import gymnasium as gym
 import torch
+from hydra.utils import instantiate
 from torch import nn
 
 from .encoders import vector_keys
 from .nets import MLP, Linear
-from .transforms import symexp, symlog
+from .transforms import symlog
 
 
 class MLPDecoder(nn.Module):
@@ -22,6 +24,7 @@ class MLPDecoder(nn.Module):
         self,
         feat_dim: int,
         obs_space: gym.spaces.Dict,
+        encoder: nn.Module,
         units: int,
         layers: int,
         norm: str,
@@ -30,8 +33,9 @@ class MLPDecoder(nn.Module):
         outscale: float,
         keys: list[str] | None = None,
     ):
+        """Reconstructs `keys`, by default every key the encoder reads."""
         super().__init__()
-        self.keys = vector_keys(obs_space, keys)
+        self.keys = vector_keys(obs_space, list(encoder.keys) if keys is None else keys)
         self.sizes = [obs_space[k].shape[0] for k in self.keys]
         self.mlp = MLP(feat_dim, units, layers, norm, act, eps)
         self.out = Linear(self.mlp.out_dim, sum(self.sizes), outscale=outscale)
@@ -47,17 +51,9 @@ class MLPDecoder(nn.Module):
         """Per key: sum over dims of (pred - symlog(target))^2, shape of the batch dims."""
         return {k: (preds[k] - symlog(obs[k])).square().sum(-1) for k in self.keys}
 
-    @staticmethod
-    def observation(preds: Mapping[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-        """Predicted observations in their own units (for reports / open-loop videos)."""
-        return {k: symexp(v) for k, v in preds.items()}
-
-
-DECODER_TARGETS = ("scan", "image")
-
 
 def build_decoder(
-    spec: Mapping | None,
+    node: Mapping,
     encoder: nn.Module,
     feat_dim: int,
     obs_space: gym.spaces.Dict,
@@ -68,28 +64,9 @@ def build_decoder(
     eps: float,
     outscale: float,
 ) -> nn.Module:
-    """The reconstruction the encoder config's `decoder` node asks for:
-    - absent (encoder=mlp and configs written before the node existed) or `target: scan`: the
-      MLP decoder of every 1-D key, the scan included (symlog MSE);
-    - `target: image` (LiDAR image encoders): the encoder's raster of the scan through a
-      transposed-conv decoder, `image_loss: bce | mse` (lidar_decoders.py)."""
-    target = "scan" if spec is None else spec.get("target")
-    if target not in DECODER_TARGETS:
-        raise ValueError(f"encoder.decoder.target = {target!r}: use one of {DECODER_TARGETS}")
-    common = dict(norm=norm, act=act, eps=eps, outscale=outscale)
-    if target == "scan":
-        return MLPDecoder(feat_dim, obs_space, units, layers, **common)
-    # Imported here: lidar_decoders builds on MLPDecoder above.
-    from .lidar_decoders import LidarImageDecoder
-    from .lidar_encoders import LidarImageEncoder
-
-    if not isinstance(encoder, LidarImageEncoder):
-        raise ValueError(
-            f"encoder.decoder.target = image needs a LiDAR image encoder (cnn_polar, cnn_bev, "
-            f"conv1d), got {type(encoder).__name__}"
-        )
-    if "image_loss" not in spec:
-        raise KeyError("encoder.decoder.image_loss is missing (bce | mse)")
-    return LidarImageDecoder(
-        feat_dim, obs_space, encoder, spec["image_loss"], units, layers, **common
-    )
+    """The decoder the encoder config's `decoder` node names, a `_partial_` completed here."""
+    if node is None or "_target_" not in node:
+        raise KeyError("encoder.decoder has no _target_ (conf/encoder/decoder/*.yaml)")
+    factory = instantiate(node, _convert_="all")
+    common = dict(units=units, layers=layers, norm=norm, act=act, eps=eps, outscale=outscale)
+    return factory(feat_dim=feat_dim, obs_space=obs_space, encoder=encoder, **common)

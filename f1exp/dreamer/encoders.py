@@ -1,11 +1,11 @@
-"""Observation encoders: a registry so the `encoder` config group picks one by `name`.
+"""Observation encoders: the `encoder` config group names one by `_target_`.
 
 An encoder maps the observation dict, each key shaped (N, *shape), to tokens (N, out_dim) that
-the RSSM posterior reads. New encoders (e.g. a CNN over a polar or bird's-eye image rasterised
-from the "lidar" key) subclass `Encoder`, decorate themselves with `@register_encoder("name")`,
-and are chosen with `encoder=name`; every key of the encoder's config node except `name` and
-`decoder` is passed to the constructor as a keyword argument. The LiDAR image encoders live in
-lidar_encoders.py (registered when f1exp.dreamer is imported).
+the RSSM posterior reads. A new encoder subclasses `Encoder` and gets a YAML file in
+conf/encoder/ with `_target_: your.module.YourEncoder` and `_partial_: true`: the world model
+calls that partial with obs_space, units, norm, act and eps (`build_encoder`); every other key of
+the node but `decoder` (what the world model reconstructs, its own `_target_`) is a constructor
+argument. The LiDAR image encoders live in lidar_encoders.py.
 """
 
 from __future__ import annotations
@@ -14,23 +14,11 @@ from collections.abc import Mapping
 
 import gymnasium as gym
 import torch
+from hydra.utils import instantiate
 from torch import nn
 
 from .nets import MLP
 from .transforms import symlog
-
-ENCODERS: dict[str, type[Encoder]] = {}
-
-
-def register_encoder(name: str):
-    def deco(cls: type[Encoder]) -> type[Encoder]:
-        if name in ENCODERS:
-            raise ValueError(f"encoder {name!r} registered twice")
-        ENCODERS[name] = cls
-        cls.registry_name = name
-        return cls
-
-    return deco
 
 
 def vector_keys(obs_space: gym.spaces.Dict, keys: list[str] | None) -> list[str]:
@@ -54,7 +42,6 @@ def vector_keys(obs_space: gym.spaces.Dict, keys: list[str] | None) -> list[str]
 class Encoder(nn.Module):
     """Base class: obs dict -> tokens (N, out_dim). Subclasses set `keys` and `out_dim`."""
 
-    registry_name = "base"
     keys: list[str]
     out_dim: int
 
@@ -66,7 +53,6 @@ class Encoder(nn.Module):
         raise NotImplementedError(f"{type(self).__name__} must implement forward")
 
 
-@register_encoder("mlp")
 class MLPEncoder(Encoder):
     """Reference 'simple' encoder for vector inputs: symlog of the concatenated keys, then
     `layers` x (Linear, Norm, SiLU) of `units` (rssm.py `Encoder`, vector branch)."""
@@ -97,14 +83,19 @@ class MLPEncoder(Encoder):
 
 
 def build_encoder(
-    cfg: Mapping, obs_space: gym.spaces.Dict, units: int, norm: str, act: str, eps: float
+    node: Mapping, obs_space: gym.spaces.Dict, units: int, norm: str, act: str, eps: float
 ) -> Encoder:
-    # `decoder` (the reconstruction target) is read by the world model: decoders.build_decoder.
-    params = {k: v for k, v in dict(cfg).items() if k not in ("name", "decoder")}
-    name = cfg.get("name")
-    if name not in ENCODERS:
-        raise KeyError(f"encoder.name {name!r} is not registered; known: {sorted(ENCODERS)}")
+    """The encoder an `encoder` config node names (its `decoder` node is the world model's)."""
+    settings = {k: v for k, v in node.items() if k != "decoder"}
+    if "_target_" not in settings:
+        raise KeyError("the encoder config node has no _target_ (conf/encoder/*.yaml)")
+    factory = instantiate(settings, _convert_="all")
     try:
-        return ENCODERS[name](obs_space, units, norm, act, eps, **params)
-    except TypeError as err:
-        raise TypeError(f"encoder={name}: bad config keys {sorted(params)}: {err}") from err
+        encoder = factory(obs_space=obs_space, units=units, norm=norm, act=act, eps=eps)
+    except TypeError as err:  # a key the constructor does not take, or one it lacks
+        raise TypeError(f"encoder {settings['_target_']}: {err}") from err
+    if not isinstance(encoder, Encoder):
+        raise TypeError(
+            f"encoder {settings['_target_']} built {type(encoder).__name__}, not an Encoder"
+        )
+    return encoder

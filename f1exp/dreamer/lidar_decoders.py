@@ -1,4 +1,4 @@
-"""Image reconstruction for the LiDAR image encoders (`encoder.decoder.target: image`).
+"""Image reconstruction for the LiDAR image encoders (`encoder/decoder=image`).
 
 The model state predicts the encoder's own raster of the scan through the mirror of its CNN
 (cnn.ConvTransposeStack), while the other vector keys keep the MLP decoder (symlog MSE). The
@@ -40,6 +40,11 @@ class LidarImageDecoder(nn.Module):
         outscale: float,
     ):
         super().__init__()
+        if not isinstance(encoder, LidarImageEncoder):
+            raise ValueError(
+                "encoder/decoder=image needs a LiDAR image encoder (cnn_polar, cnn_bev, conv1d), "
+                f"got {type(encoder).__name__}"
+            )
         if image_loss not in IMAGE_LOSSES:
             raise ValueError(
                 f"encoder.decoder.image_loss = {image_loss!r}: use one of {IMAGE_LOSSES}"
@@ -62,7 +67,9 @@ class LidarImageDecoder(nn.Module):
         )
         others = encoder.vector_keys
         self.vector = (
-            MLPDecoder(feat_dim, obs_space, units, layers, norm, act, eps, outscale, keys=others)
+            MLPDecoder(
+                feat_dim, obs_space, encoder, units, layers, norm, act, eps, outscale, others
+            )
             if others
             else None
         )

@@ -7,8 +7,8 @@ SiLU) of model.enc_units), as the reference Encoder concatenates its CNN and MLP
 
 Config (conf/encoder/<name>.yaml): `lidar: ${env.lidar}` gives the beam geometry, `image` the
 raster's settings, `cnn` the stack (`depth: ${model.cnn_depth}` scales it with the size preset),
-`vector` the MLP over the other keys, `decoder` what the world model reconstructs
-(decoders.build_decoder; not an encoder argument).
+`vector` the MLP over the other keys; the node's `decoder` (conf/encoder/decoder/) is what the
+world model reconstructs, not an encoder argument.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import gymnasium as gym
 import torch
 
 from .cnn import ConvStack
-from .encoders import Encoder, register_encoder, vector_keys
+from .encoders import Encoder, vector_keys
 from .lidar_images import BirdsEyeGrid, PolarImage, ScanGeometry, ScanProfile, ScanRaster
 from .nets import MLP
 from .transforms import symlog
@@ -83,7 +83,6 @@ def _vector_settings(vector: Mapping):
     return int(vector["layers"]), bool(vector["symlog"]), vector["keys"]
 
 
-@register_encoder("cnn_polar")
 class PolarCNNEncoder(LidarImageEncoder):
     """CNN over the polar range image (range bins x beams)."""
 
@@ -92,7 +91,6 @@ class PolarCNNEncoder(LidarImageEncoder):
         super().__init__(obs_space, units, norm, act, eps, raster, lidar_key, cnn, vector)
 
 
-@register_encoder("cnn_bev")
 class BirdsEyeCNNEncoder(LidarImageEncoder):
     """CNN over the bird's-eye occupancy grid."""
 
@@ -101,7 +99,6 @@ class BirdsEyeCNNEncoder(LidarImageEncoder):
         super().__init__(obs_space, units, norm, act, eps, raster, lidar_key, cnn, vector)
 
 
-@register_encoder("conv1d")
 class ScanConv1dEncoder(LidarImageEncoder):
     """1-D CNN over the beams of the scan itself (neighbouring beams share filters)."""
 

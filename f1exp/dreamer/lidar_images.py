@@ -4,11 +4,11 @@ The env and the replay keep the compact scan (key `lidar`: range / env.lidar.max
 one value per min-pooled group of `downsample` raw beams); the encoders turn a batch of scans into
 images here, without gradients (a range bin or a pixel index is a step function of the range).
 
-Geometry (ARCHITECTURE.md): raw beam i points at -fov/2 + i fov / (beams - 1) from the heading,
-from a sensor `offset` metres ahead of base_link. An observed beam stands for its group of raw
-beams, so its angle is the mean of theirs. A reading of exactly max range (1.0) is "no return
-within range" (the preprocessing maps NaN and +inf there, the sensor model clips there): the beam
-is free all the way and hits nothing.
+Geometry (the LiDAR's contract, f1exp.sensors.lidar): raw beam i points at
+-fov/2 + i fov / (beams - 1) from the heading, from a sensor `offset` metres ahead of base_link.
+An observed beam stands for its group of raw beams, so its angle is the mean of theirs. A
+reading of exactly max range (1.0) is "no return within range" (the preprocessing maps NaN and
++inf there, the sensor model clips there): the beam is free all the way and hits nothing.
 
 - `PolarImage`: (1, bins, L), pixel (r, j) for range bin r of beam j, bins uniform in the
   normalised range: bin r covers [r / bins, (r + 1) / bins). Values: `free` before the hit bin,

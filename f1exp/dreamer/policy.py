@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from f1exp.agents.policy import Policy
+from f1exp.agents.policy import Policy, PolicyContext
 
 
 class DreamerPolicy(Policy):
@@ -47,27 +47,29 @@ class DreamerPolicy(Policy):
         return action[0].detach().cpu().numpy().astype(np.float32)
 
     @classmethod
-    def from_checkpoint(cls, path, observation_space, device="cpu", cfg=None) -> DreamerPolicy:
-        """Load an agent saved by f1exp-train (the checkpoint carries its own config). With the
-        config it will drive under (`cfg`), refuse one trained on other observations/actions."""
+    def from_checkpoint(cls, context: PolicyContext, path) -> DreamerPolicy:
+        """The agent saved by f1exp-train (the checkpoint carries its own config), on
+        context.device; refused if it was trained on other observations or actions than
+        context.env gives."""
         import gymnasium as gym
         import torch
         from omegaconf import OmegaConf
 
-        from f1exp.checkpoint import CheckpointError, check_compatible, load_checkpoint
-        from f1exp.dreamer import build_agent
+        from .agent import build_agent
+        from .checkpoint import CheckpointError, check_compatible, load_checkpoint
 
+        if path is None:
+            raise ValueError("agent=dreamer needs checkpoint=PATH (a file written by f1exp-train)")
+        device = torch.device(context.device)
         payload = load_checkpoint(Path(path), map_location=str(device))
         saved = OmegaConf.create(payload["config"])
-        if cfg is not None:
-            keys = ("env.lidar.beams", "env.lidar.fov", "env.lidar.max_range")
-            keys += ("env.lidar.downsample", "env.action", "env.speed_scale")
-            check_compatible(saved, cfg, Path(path), keys=keys)
-        cfg = saved
+        keys = ("lidar.beams", "lidar.fov", "lidar.max_range", "lidar.downsample")
+        keys += ("action", "speed_scale")
+        check_compatible(saved.env, context.env, Path(path), keys=keys, prefix="env.")
         act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-        agent = build_agent(cfg, observation_space, act_space, torch.device(device))
+        agent = build_agent(saved, context.observation_space, act_space, device)
         try:
             agent.load_state_dict(payload["agent"])
         except (RuntimeError, KeyError) as e:
             raise CheckpointError(f"checkpoint {path} does not fit this agent: {e}") from e
-        return cls(agent, torch.device(device))
+        return cls(agent, device)

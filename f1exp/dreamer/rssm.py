@@ -235,19 +235,6 @@ class RSSM(nn.Module):
         post = self.posterior_probs(deter, token_part)
         return deter, sample_onehot(post, uniform).to(deter.dtype), post
 
-    def obs_step(
-        self,
-        deter: torch.Tensor,
-        stoch: torch.Tensor,
-        prev_action: torch.Tensor,
-        is_first: torch.Tensor,
-        tokens: torch.Tensor,
-        sample: bool = True,
-    ):
-        """One filtering step for acting: (N, ...) tensors in, (deter, stoch) out."""
-        deter = self.obs_core(deter, stoch, prev_action, is_first)
-        return deter, self.obs_posterior(deter, tokens, sample)
-
     def obs_core(
         self,
         deter: torch.Tensor,

@@ -61,14 +61,6 @@ class TwoHot:
         weight_below = torch.where(equal, torch.ones_like(lo), (hi - target) / span)
         return below, above, weight_below
 
-    def target_probs(self, target: torch.Tensor) -> torch.Tensor:
-        """The twohot vector itself, shape (*target.shape, bins) (used by tests and reports)."""
-        below, above, w = self.encode(target)
-        probs = torch.zeros(*target.shape, self.bins.numel(), device=target.device)
-        probs.scatter_add_(-1, below.unsqueeze(-1), w.unsqueeze(-1))
-        probs.scatter_add_(-1, above.unsqueeze(-1), (1 - w).unsqueeze(-1))
-        return probs
-
     def loss(
         self, logits: torch.Tensor, *targets: torch.Tensor, scales: tuple[float, ...] | None = None
     ) -> torch.Tensor:

@@ -18,12 +18,12 @@ import gymnasium as gym
 import torch
 from torch import nn
 
-from .config import AgentCfg, ModelCfg
 from .decoders import build_decoder
 from .distributions import binary_nll, categorical_entropy, categorical_kl
 from .encoders import build_encoder
 from .nets import MLP, Linear
 from .rssm import RSSM
+from .settings import Settings
 from .transforms import TwoHot
 
 
@@ -64,8 +64,8 @@ class WorldModel(nn.Module):
         self,
         obs_space: gym.spaces.Dict,
         act_dim: int,
-        agent: AgentCfg,
-        model: ModelCfg,
+        agent: Settings,
+        model: Settings,
         encoder: Mapping,
     ):
         super().__init__()

@@ -5,9 +5,9 @@ from __future__ import annotations
 from functools import partial
 
 from hydra.utils import instantiate
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from f1exp.agents.actions import ActionScaler
+from f1exp.envs.actions import ActionScaler
 from f1exp.envs.race_env import EpisodeRules, RaceEnv
 from f1exp.envs.rewards import Reward
 from f1exp.sensors.lidar import LidarSensor
@@ -33,8 +33,7 @@ def build_actions(env_cfg: DictConfig) -> ActionScaler:
 def build_track(track_cfg: DictConfig, seed: int | None = None):
     """Instantiate the track; `seed` replaces track.seed (random tracks regenerated per episode)."""
     kwargs = {"seed": seed} if seed is not None else {}
-    cfg = OmegaConf.masked_copy(track_cfg, [k for k in track_cfg if k != "new_each_episode"])
-    return instantiate(cfg, **kwargs)
+    return instantiate(track_cfg, **kwargs)
 
 
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
@@ -56,7 +55,7 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
         wrong_way_terminate=bool(env_cfg.wrong_way.terminate),
     )
     track_factory = None
-    if cfg.track.get("new_each_episode", False):
+    if env_cfg.new_track_each_episode:
         track_factory = partial(build_track, cfg.track)
     downsample = int(env_cfg.lidar.downsample)
     if lidar.beams % downsample:
@@ -74,6 +73,7 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
         speed_scale=float(env_cfg.speed_scale),
         track_factory=track_factory,
         render_mode=render_mode,
+        footprint=vehicle.footprint,
     )
 
 

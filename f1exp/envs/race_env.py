@@ -9,12 +9,13 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from f1exp.agents.actions import ActionScaler
+from f1exp.envs.actions import ActionScaler
 from f1exp.envs.laps import LapCounter
 from f1exp.envs.rewards import Reward, StepContext
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sensors.observation import build_observation, observation_space
 from f1exp.sim.base import CarState, SimBackend
+from f1exp.sim.scene import Footprint
 
 
 @dataclass(frozen=True)
@@ -61,10 +62,12 @@ class RaceEnv(gym.Env):
         speed_scale: float,
         track_factory: Callable[[int], Any] | None = None,
         render_mode: str | None = None,
+        footprint: Footprint | None = None,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
+        self.footprint = footprint  # the car's body, drawn by render()
         self.sim_factory = sim_factory
         self.track_factory = track_factory
         self.lidar = lidar
@@ -162,6 +165,7 @@ class RaceEnv(gym.Env):
             scan_ranges=self._last_scan,
             lidar=self.lidar,
             trajectory=np.asarray(self.trajectory),
+            footprint=self.footprint,
         )
 
     def close(self) -> None:

@@ -36,7 +36,7 @@ def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = 
     lidar = build_lidar(cfg.env)
     downsample = int(cfg.env.lidar.downsample)
     if policy is None:
-        from f1exp.drivers import build_policy
+        from f1exp.agents.build import build_policy
 
         threads = cfg.ros.driver.get("torch_threads")
         if threads is not None and cfg.agent.name != "ftg":

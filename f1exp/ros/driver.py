@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from f1exp.agents.actions import ActionScaler
 from f1exp.agents.policy import Policy
+from f1exp.envs.actions import ActionScaler
 from f1exp.ros.convert import time_msg
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.ros.settings import RosSettings

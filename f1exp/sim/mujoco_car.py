@@ -39,7 +39,6 @@ class CarSpec:
     knuckle_mass: float  # kg each, the steering knuckle (part of vehicle.m)
     body_height: float  # m, height of the collision box of the footprint
     ground_clearance: float  # m under that box
-    footprint_offset: float  # m from base_link forward to the footprint's centre
     steer_kp: float  # N m / rad, steering servo stiffness
     steer_damping: float  # N m s / rad on each steering hinge
     steer_armature: float  # kg m^2 added to each steering hinge (servo and linkage inertia)
@@ -130,7 +129,7 @@ def car_mjcf(car: CarSpec, vehicle: VehicleParams) -> tuple[str, str]:
   <joint name="z" type="slide" axis="0 0 1"/><joint name="yaw" type="hinge" axis="0 0 1"/>
   <inertial pos="{x_chassis:.12g} 0 0" mass="{m_chassis:.12g}"
     diaginertia="{izz:.12g} {izz:.12g} {izz:.12g}"/>
-  <geom name="chassis" type="box" pos="{car.footprint_offset:.12g} 0 {box_z:.12g}"
+  <geom name="chassis" type="box" pos="{vehicle.body_offset:.12g} 0 {box_z:.12g}"
     size="{0.5 * vehicle.length:.12g} {0.5 * vehicle.width:.12g} {hz:.12g}" mass="0"
     group="{CAR_GROUP}" contype="{BODY_BIT}" conaffinity="0"/>
   <site name="drive" pos="0 0 0"/>

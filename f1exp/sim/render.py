@@ -16,9 +16,6 @@ import numpy as np
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.scene import Footprint
 
-# The F1TENTH body (conf/vehicle/f1tenth.yaml length and width; centre half a wheelbase ahead of
-# the rear axle, as conf/sim/mujoco.yaml car.footprint_offset).
-F1TENTH_FOOTPRINT = Footprint(length=0.58, width=0.31, center_offset=0.1651)
 OFF_ROAD = (40, 92, 48)
 ROAD = (105, 105, 105)
 WALL = (235, 235, 235)
@@ -140,14 +137,14 @@ def render_topdown(
     width: int = 640,
     height: int = 480,
     *,
-    footprint: Footprint = F1TENTH_FOOTPRINT,
+    footprint: Footprint | None = None,
     margin_px: int = 10,
     ray_stride: int = 20,
 ) -> np.ndarray:
     """The whole track seen from above, (height, width, 3) uint8.
 
-    pose: the car's [x, y, yaw] (None: no car). trajectory: (N, 2) positions, or (N, 3) with
-    speed (m/s) in the last column to colour it.
+    pose: the car's [x, y, yaw] (None: no car), drawn as `footprint` (vehicle.footprint).
+    trajectory: (N, 2) positions, or (N, 3) with speed (m/s) in the last column to colour it.
     scan_ranges with lidar: hit points of every beam below max range, and every ray_stride-th
     ray drawn from the sensor. margin_px: border around the track's bounds.
     """
@@ -162,6 +159,8 @@ def render_topdown(
         if scan_ranges is not None:
             raise ValueError("render_topdown: scan_ranges needs the pose they were taken from")
         return img
+    if footprint is None:
+        raise ValueError("render_topdown: a pose needs the car's footprint (vehicle.footprint)")
     pose = np.asarray(pose, dtype=np.float64)
     if scan_ranges is not None:
         if lidar is None:

@@ -32,7 +32,7 @@ from f1exp.sim.controllers import SpeedController, SteeringController, SteeringD
 from f1exp.sim.dynamics import SingleTrackModel
 from f1exp.sim.planar_rays import PlanarRayCaster
 from f1exp.sim.raycast import RayCaster
-from f1exp.sim.scene import Footprint, WallScene, WallSpec
+from f1exp.sim.scene import WallScene, WallSpec
 from f1exp.sim.vehicle import VehicleParams
 
 TWO_PI = 2.0 * math.pi
@@ -67,7 +67,6 @@ class SingleTrackBackend(SimBackend):
         lidar_near_range: float | None,
         lidar_caster: str,
         walls: WallSpec | Mapping,
-        footprint: Mapping,
     ) -> None:
         self.vehicle = vehicle
         self.dt = float(dt)
@@ -96,8 +95,7 @@ class SingleTrackBackend(SimBackend):
         )
         self.delay = SteeringDelay(int(steer_delay_steps))
         spec = walls if isinstance(walls, WallSpec) else WallSpec(**walls)
-        body = Footprint(vehicle.length, vehicle.width, float(footprint["center_offset"]))
-        self.scene = WallScene([track.left_wall, track.right_wall], spec, body)
+        self.scene = WallScene([track.left_wall, track.right_wall], spec, vehicle.footprint)
         if lidar_caster == "mujoco":
             self.rays = RayCaster(
                 self.scene.rays.model,
@@ -172,8 +170,3 @@ class SingleTrackBackend(SimBackend):
     @property
     def collision(self) -> bool:
         return self._collision
-
-    @property
-    def cog_state(self) -> tuple[float, ...]:
-        """The model's own state (x, y, delta, v, psi, r, beta) at the CoG (see dynamics.py)."""
-        return self._s

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from f1exp.sim.scene import Footprint
+
 
 @dataclass(frozen=True)
 class VehicleParams:
@@ -27,6 +29,12 @@ class VehicleParams:
     v_max: float
     width: float  # body footprint, m
     length: float
+    body_offset: float  # m from base_link (rear axle) forward to the body footprint's centre
+
+    @property
+    def footprint(self) -> Footprint:
+        """The body's rectangle, for contacts and pictures."""
+        return Footprint(self.length, self.width, self.body_offset)
 
     @property
     def wheelbase(self) -> float:

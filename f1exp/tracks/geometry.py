@@ -204,12 +204,6 @@ def nearest_on_segments(
     return index.reshape(shape), t.reshape(shape), dist.reshape(shape)
 
 
-def distance_to_polyline(points: np.ndarray, poly: np.ndarray, closed: bool = True) -> np.ndarray:
-    """Euclidean distance from each point to a polyline, shaped like points[..., 0]."""
-    a, b = segments(poly, closed)
-    return np.abs(nearest_on_segments(points, a, b)[2])
-
-
 def point_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Even-odd rule: whether each point lies inside the closed polyline (ray cast along +x)."""
     q = np.asarray(points, dtype=np.float64)
@@ -270,13 +264,6 @@ def vertex_normals(poly: np.ndarray) -> np.ndarray:
     tangent = np.roll(p, -1, axis=0) - np.roll(p, 1, axis=0)
     tangent /= np.maximum(np.hypot(*tangent.T), np.finfo(float).tiny)[:, None]
     return np.stack([-tangent[:, 1], tangent[:, 0]], axis=1)
-
-
-def turning_angles(poly: np.ndarray) -> np.ndarray:
-    """Signed heading change at each vertex of a closed polyline (> 0 = left turn), radians."""
-    a, b = segments(poly, closed=True)
-    heading = np.arctan2(*(b - a).T[::-1])
-    return np.angle(np.exp(1j * (heading - np.roll(heading, 1))))
 
 
 def wrap_angle(angle: np.ndarray) -> np.ndarray:

@@ -151,7 +151,6 @@ def random_track(
     gap_share: float,
     min_half_width: float,
     project_window: float,
-    new_each_episode: bool = False,
 ) -> Track:
     """A seeded random closed track (defaults and meanings in conf/track/random.yaml).
 
@@ -160,8 +159,7 @@ def random_track(
     self-crossing, and no two parts of the centerline (more than half a turn at min_radius apart
     along it) closer than width + min_gap. curvature_spread scales the random harmonics as a
     fraction of the curvature headroom 1/min_radius - 2 pi/length. With probability
-    mirror_probability the shape is mirrored, so it runs clockwise. new_each_episode is only
-    recorded on the Track, for the env.
+    mirror_probability the shape is mirrored, so it runs clockwise.
     """
     if seed < 0:
         raise TrackError(f"track.seed must be >= 0, got {seed}", "random")
@@ -209,7 +207,6 @@ def random_track(
                 gap_share,
                 min_half_width,
                 project_window,
-                new_each_episode=new_each_episode,
             )
         except TrackError as err:  # the walls did not fit: try the next sub-seed
             last_wall_error = f" (last wall error: {err.reason})"

@@ -39,8 +39,6 @@ class Track:
         normal) that one side of the road may take.
     min_half_width: the narrowest a side may become that way, m; narrower is a TrackError.
     project_window: arc length each side of a hint that `project(xy, hint=s)` searches, m.
-    new_each_episode: tells the env to regenerate this track with a fresh seed every episode
-        (set by `random_track`; the Track itself never changes).
     """
 
     def __init__(
@@ -53,10 +51,8 @@ class Track:
         gap_share: float,
         min_half_width: float,
         project_window: float,
-        new_each_episode: bool = False,
     ) -> None:
         self.name = name
-        self.new_each_episode = bool(new_each_episode)
         c = np.asarray(centerline, dtype=np.float64)
         if c.ndim != 2 or c.shape[1] != 2 or len(c) < 3:
             raise TrackError(f"centerline must be (N >= 3, 2), got shape {c.shape}", name)
@@ -167,10 +163,6 @@ class Track:
         s = np.mod(self.s[k] + t * self._seg_len[k], self.length)
         heading = self._heading(k, t)
         return s.reshape(shape), lateral.reshape(shape), heading.reshape(shape)
-
-    def heading_at(self, s: np.ndarray | float) -> np.ndarray:
-        """Interpolated centerline heading at arc length s, radians in [-pi, pi)."""
-        return self._heading(*self._locate(s))[()]
 
     def pose_at(self, s: np.ndarray | float, lateral: np.ndarray | float = 0.0) -> np.ndarray:
         """[x, y, yaw] at arc length s, `lateral` metres left of the centerline, facing along it.

@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 
 import f1exp
+from f1exp.agents.build import build_policy
 from f1exp.config import compose
-from f1exp.drivers import build_policy
-from f1exp.rollout import evaluation_config, run_episode
+from f1exp.evaluation import evaluation_config, run_episode
 
 
 def test_ftg_steers_toward_the_open_side():

@@ -3,7 +3,6 @@ model for speed, and random batches (pytest's importlib mode: helpers travel as 
 
 from __future__ import annotations
 
-from pathlib import Path
 from types import SimpleNamespace
 
 import gymnasium as gym
@@ -12,10 +11,11 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
+from f1exp.config import compose
+
 # The machine has two cores shared with other test runs.
 torch.set_num_threads(1)
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
 # Small shapes so that a train_step takes tens of milliseconds.
 TINY_MODEL = {
     "deter": 64,
@@ -43,23 +43,20 @@ def obs_space(beams: int = 108) -> gym.spaces.Dict:
 ACT_SPACE = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
 
 
-def make_cfg(model: str | dict = "tiny", **agent_overrides):
-    """Root config from the YAML files; `model` a preset name or a dict of shapes."""
-    agent = OmegaConf.load(CONF / "agent" / "dreamer.yaml")
-    agent = OmegaConf.merge(
-        agent,
-        OmegaConf.from_dotlist([f"{k.replace('__', '.')}={v}" for k, v in agent_overrides.items()]),
-    )
+def make_cfg(model: str | dict = "tiny", encoder: str = "mlp", **agent_overrides):
+    """The composed root config (agent=dreamer, `encoder`), with `model` a preset name or a
+    dict of shapes, and `agent_overrides` (a__b=v for agent.a.b=v) applied on top."""
+    overrides = [f"encoder={encoder}", "agent=dreamer"]
+    overrides += [f"agent.{k.replace('__', '.')}={v}" for k, v in agent_overrides.items()]
+    if isinstance(model, str) and model != "tiny":
+        overrides.append(f"model={model}")
+    cfg = compose(overrides)
+    OmegaConf.set_struct(cfg, False)  # tests replace whole nodes
     if model == "tiny":
         model = TINY_MODEL
-    node = (
-        OmegaConf.load(CONF / "model" / f"{model}.yaml")
-        if isinstance(model, str)
-        else OmegaConf.create(model)
-    )
-    return OmegaConf.create(
-        {"agent": agent, "model": node, "encoder": OmegaConf.load(CONF / "encoder" / "mlp.yaml")}
-    )
+    if isinstance(model, dict):
+        cfg.model = OmegaConf.create(model)
+    return cfg
 
 
 def random_batch(space: gym.spaces.Dict, B: int = 4, T: int = 16, seed: int = 0) -> dict:

@@ -6,14 +6,23 @@ import torch
 from f1exp.dreamer import build_agent
 
 
-def actor_loss_grads(space, helpers, actor_grad):
-    cfg = helpers.make_cfg(actor_grad=actor_grad)
+def actor_loss_grads(space, helpers, actor_grad, repval_grad=False):
+    """Backward of the actor-critic loss alone, on posterior states straight from the world
+    model (not detached: the loss itself must keep the world model out)."""
+    cfg = helpers.make_cfg(actor_grad=actor_grad, repval_grad=repval_grad)
     agent = build_agent(cfg, space, helpers.act_space, "cpu")
+    with torch.no_grad():  # zero-initialised output layers would pass no gradient back at all
+        for head in (agent.wm.reward, agent.ac.critic.net):
+            head.out.weight.normal_(0.0, 0.1)
     batch = agent._to_device(helpers.random_batch(space, 2, 8))
     _, _, (deter, stoch, feat) = agent.wm.loss(batch)
-    loss, _, _ = agent.ac.loss(agent.wm, deter.detach(), stoch.detach(), feat.detach(), batch)
+    loss, _, _ = agent.ac.loss(agent.wm, deter, stoch, feat, batch)
     loss.backward()
     return agent
+
+
+def wm_grad(agent) -> float:
+    return sum(float(p.grad.abs().sum()) for p in agent.wm.parameters() if p.grad is not None)
 
 
 @pytest.mark.parametrize("actor_grad", ["backprop", "reinforce"])
@@ -23,11 +32,14 @@ def test_actor_critic_loss_trains_actor_and_critic_but_never_the_world_model(
     agent = actor_loss_grads(space, helpers, actor_grad)
     actor = [p.grad for p in agent.ac.actor.parameters()]
     assert any(g is not None and g.abs().sum() > 0 for g in actor)
-    # repval_grad trains the representation only through the replayed feat, detached here.
-    for name, p in agent.wm.named_parameters():
-        assert p.grad is None or p.grad.abs().sum() == 0, name
+    critic = [p.grad for p in agent.ac.critic.net.parameters()]
+    assert any(g is not None and g.abs().sum() > 0 for g in critic)
+    assert wm_grad(agent) == 0.0
     # The world model's parameters are trainable again after the frozen imagination.
     assert all(p.requires_grad for p in agent.wm.parameters())
+    # The one path that may train the representation, the replayed-value loss with
+    # repval_grad, does reach it: the check above would see a leak.
+    assert wm_grad(actor_loss_grads(space, helpers, actor_grad, repval_grad=True)) > 0
 
 
 def test_backprop_gradient_reaches_the_actor_through_the_dynamics(space, helpers):

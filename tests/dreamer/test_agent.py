@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import torch
 
-from f1exp.dreamer import build_agent, param_summary, parameter_counts
+from f1exp.dreamer import build_agent, param_summary
 
 REQUIRED = (
     "loss/world_model",
@@ -30,23 +30,51 @@ def snapshot(agent):
     ]
 
 
-def test_policy_shapes_range_and_reset(space, helpers):
-    agent = make_agent(space, helpers)
-    B = 3
-    state = agent.initial_state(B)
+def test_policy_acts_with_the_actor_on_the_filtered_state(space, helpers):
+    # std <= 0.2 around a mean near 0 (the actor's output layer starts at 0.01 scale): the
+    # samples almost never reach the clip at +-1, so they show the normal itself.
+    agent = make_agent(space, helpers, actor__maxstd=0.2)
+    B = 2000
     obs = {k: torch.rand(B, *s.shape) for k, s in space.spaces.items()}
-    first = torch.tensor([True, False, True])
-    action, state = agent.policy(obs, state, first, explore=True)
-    assert action.shape == (B, 2) and action.abs().max() <= 1.0
+    first = torch.ones(B, dtype=torch.bool)
+    action, state = agent.policy(obs, agent.initial_state(B), first, explore=False)
     assert state.deter.shape == (B, helpers.tiny_model["deter"])
     assert torch.equal(state.action, action)
-    mean1, _ = agent.policy(obs, state, torch.ones(B, dtype=torch.bool), explore=False)
-    # After a reset the previous state is forgotten: same obs -> same latent input as step one.
+    # explore=False: the actor's mean at the posterior state the step returned.
+    mean, std = agent.ac.actor.dist(agent.wm.rssm.feat(state.deter, state.stoch))
+    torch.testing.assert_close(action, mean.clamp(-1.0, 1.0))
+    # explore=True: mean + std * eps with eps ~ N(0, 1).
+    action, state = agent.policy(obs, agent.initial_state(B), first, explore=True)
+    with torch.no_grad():
+        mean, std = agent.ac.actor.dist(agent.wm.rssm.feat(state.deter, state.stoch))
+    assert (action.abs() < 1.0).all()
+    eps = (action - mean) / std
+    # 4000 draws: standard errors 0.016 (mean) and 0.011 (std)
+    assert abs(float(eps.mean())) < 0.06 and abs(float(eps.std()) - 1.0) < 0.05
+
+
+def test_policy_reset_forgets_the_state(space, helpers):
+    agent = make_agent(space, helpers)
+    B = 3
+    obs = {k: torch.rand(B, *s.shape) for k, s in space.spaces.items()}
+    first = torch.tensor([True, False, True])
+    _, state = agent.policy(obs, agent.initial_state(B), first, explore=True)
+    _, state = agent.policy(obs, state, torch.zeros(B, dtype=torch.bool), explore=True)
+    # After a reset the previous state is forgotten: same obs -> same action as from scratch.
     torch.manual_seed(5)
     a, _ = agent.policy(obs, state, torch.ones(B, dtype=torch.bool), explore=False)
     torch.manual_seed(5)
     b, _ = agent.policy(obs, agent.initial_state(B), torch.ones(B, dtype=torch.bool), explore=False)
     assert torch.equal(a, b)
+    torch.manual_seed(5)
+    c, _ = agent.policy(obs, state, torch.zeros(B, dtype=torch.bool), explore=False)
+    assert not torch.equal(a, c)  # without the reset the old state does matter
+
+
+def head_params(inp, out, units, layers):
+    """Linear + RMSNorm scale per hidden layer, then the output Linear: counted by hand."""
+    hidden = (inp * units + units + units) + (layers - 1) * (units * units + units + units)
+    return hidden + units * out + out
 
 
 def test_train_step_metrics_and_param_counts(space, helpers):
@@ -55,10 +83,17 @@ def test_train_step_metrics_and_param_counts(space, helpers):
     assert set(REQUIRED) <= set(metrics)
     assert all(isinstance(v, float) and math.isfinite(v) for v in metrics.values())
     assert metrics["train/nonfinite_skips"] == 0.0 and metrics["train/updates"] == 1.0
-    counts = parameter_counts(agent)
-    assert set(counts) == {"world_model", "actor", "critic"}
-    assert sum(counts.values()) == sum(p.numel() for p in agent.parameters())
-    assert "world model" in param_summary(agent)
+    counts = agent.param_counts()
+    m = helpers.tiny_model
+    feat = m["deter"] + m["stoch"] * m["classes"]
+    assert counts["actor"] == head_params(feat, 2 * 2, m["units"], 3)  # mean and std per action
+    assert counts["critic"] == head_params(feat, 255, m["units"], 3)  # twohot bins
+    # Every trainable parameter is in exactly one optimiser group; the slow critic, a copy of
+    # the critic's size, is a target network and in none.
+    trainable = sum(p.numel() for p in agent.modules.parameters() if p.requires_grad)
+    assert sum(counts.values()) == trainable
+    assert sum(p.numel() for p in agent.ac.critic.slow.parameters()) == counts["critic"]
+    assert f"critic {counts['critic']:,}" in param_summary(agent)
 
 
 def test_numpy_batch_from_the_replay_works(space, helpers):
@@ -153,7 +188,7 @@ REFERENCE_SIZES = {"size1m": (512, 64, 4, 64), "size12m": (2048, 256, 16, 256)}
 def test_presets_build_with_their_sizes(space, helpers, preset):
     torch.manual_seed(0)
     agent = build_agent(helpers.make_cfg(preset), space, helpers.act_space)
-    rssm, total = agent.wm.rssm, sum(parameter_counts(agent).values())
+    rssm, total = agent.wm.rssm, sum(agent.param_counts().values())
     shape = (rssm.deter, rssm.hidden, rssm.classes, agent.ac.actor.out.in_features)
     assert rssm.stoch == 32 and rssm.blocks == 8
     if preset == "cpu":
@@ -163,18 +198,20 @@ def test_presets_build_with_their_sizes(space, helpers, preset):
 
 
 def test_bad_config_names_the_key(space, helpers):
-    cfg = helpers.make_cfg()
-    cfg.agent.imag_lenght = 15
-    with pytest.raises(ValueError, match="imag_lenght"):
-        build_agent(cfg, space, helpers.act_space)
+    from hydra.errors import ConfigCompositionException
+
+    from f1exp.config import compose
+
+    with pytest.raises(ConfigCompositionException, match="imag_lenght"):
+        compose(["agent.imag_lenght=15"])  # a typo on the command line
     cfg = helpers.make_cfg()
     del cfg.model["deter"]
-    with pytest.raises(ValueError, match="deter"):
+    with pytest.raises(AttributeError, match="model.deter"):
         build_agent(cfg, space, helpers.act_space)
     cfg = helpers.make_cfg(compute_dtype="float16")
     with pytest.raises(ValueError, match="compute_dtype"):
         build_agent(cfg, space, helpers.act_space)
     cfg = helpers.make_cfg()
-    cfg.encoder.name = "cnn_polar_not_yet"
-    with pytest.raises(KeyError, match="encoder.name"):
+    cfg.encoder._target_ = "f1exp.dreamer.encoders.CNNEncoderNotYet"
+    with pytest.raises(Exception, match="CNNEncoderNotYet"):
         build_agent(cfg, space, helpers.act_space)

@@ -10,10 +10,10 @@ from omegaconf import OmegaConf
 
 from f1exp.config import compose
 from f1exp.dreamer import build_agent
-from f1exp.dreamer.config import parse
 from f1exp.dreamer.decoders import MLPDecoder
 from f1exp.dreamer.encoders import build_encoder
 from f1exp.dreamer.lidar_decoders import LidarImageDecoder
+from f1exp.dreamer.settings import node, settings
 from f1exp.dreamer.transforms import symlog
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
@@ -26,19 +26,23 @@ TOKENS = {"cnn_polar": 32 * 4 * 6 + 16, "cnn_bev": 32 * 4 * 4 + 16, "conv1d": 32
 RASTER = {"cnn_polar": (1, 64, 108), "cnn_bev": (1, 64, 64), "conv1d": (1, 108)}
 
 
-def root_cfg(helpers, encoder: str, **decoder):
-    """Tiny model, the default env.lidar, conf/encoder/<encoder>.yaml (+ decoder settings)."""
-    cfg = helpers.make_cfg({**helpers.tiny_model, "cnn_depth": TINY_DEPTH})
-    cfg.env = {"lidar": OmegaConf.load(CONF / "env" / "default.yaml").lidar}
-    cfg.encoder = OmegaConf.load(CONF / "encoder" / f"{encoder}.yaml")
-    for key, value in decoder.items():
+def root_cfg(helpers, encoder: str, decoder: str = "scan", **decoder_settings):
+    """Tiny model, the default env, encoder=<encoder> with encoder/decoder=<decoder>."""
+    cfg = helpers.make_cfg({**helpers.tiny_model, "cnn_depth": TINY_DEPTH}, encoder=encoder)
+    cfg.encoder.decoder = compose(
+        [f"encoder={encoder}", f"encoder/decoder={decoder}"]
+    ).encoder.decoder
+    for key, value in decoder_settings.items():
         cfg.encoder.decoder[key] = value
     return cfg
 
 
 def make_encoder(helpers, space, encoder: str):
-    agent, model, enc = parse(root_cfg(helpers, encoder))
-    return build_encoder(enc, space, model.enc_units, agent.norm, agent.act, agent.norm_eps)
+    cfg = root_cfg(helpers, encoder)
+    agent, model = settings(cfg, "agent"), settings(cfg, "model")
+    return build_encoder(
+        node(cfg, "encoder"), space, model.enc_units, agent.norm, agent.act, agent.norm_eps
+    )
 
 
 @pytest.mark.parametrize("name", IMAGE_ENCODERS)
@@ -75,7 +79,7 @@ def test_gradients_reach_every_encoder_parameter_but_not_the_raster(name, space,
 def test_cnn_depth_follows_the_size_preset(space):
     for preset, depth in [("cpu", 4), ("size1m", 4), ("size12m", 16)]:
         cfg = compose(["encoder=cnn_polar", f"model={preset}"])
-        agent, model, enc = parse(cfg)
+        agent, model, enc = settings(cfg, "agent"), settings(cfg, "model"), node(cfg, "encoder")
         assert enc["cnn"]["depth"] == model.cnn_depth == depth
         encoder = build_encoder(enc, space, model.enc_units, agent.norm, agent.act, agent.norm_eps)
         convs = [m for m in encoder.conv.net if isinstance(m, torch.nn.Conv2d)]
@@ -98,7 +102,7 @@ def test_a_train_step_runs_with_each_encoder(name, space, helpers):
                                             ("conv1d", "bce")])  # fmt: skip
 def test_a_train_step_runs_with_the_image_decoder(name, loss, space, helpers):
     torch.manual_seed(0)
-    agent = build_agent(root_cfg(helpers, name, target="image", image_loss=loss), space,
+    agent = build_agent(root_cfg(helpers, name, decoder="image", image_loss=loss), space,
                         helpers.act_space)  # fmt: skip
     assert isinstance(agent.wm.decoder, LidarImageDecoder)
     batch = helpers.random_batch(space, 2, 8)
@@ -114,7 +118,7 @@ def test_image_losses_match_their_closed_forms(space, helpers):
     pixels = 64 * 108
     batch = {k: torch.rand(3, *s.shape) for k, s in space.spaces.items()}
     for loss, offset, per_pixel in [("mse", 0.1, 0.01), ("bce", None, math.log(2.0))]:
-        cfg = root_cfg(helpers, "cnn_polar", target="image", image_loss=loss)
+        cfg = root_cfg(helpers, "cnn_polar", decoder="image", image_loss=loss)
         decoder = build_agent(cfg, space, helpers.act_space).wm.decoder
         target = decoder.target(batch["lidar"])
         # mse: a prediction off by 0.1 everywhere; bce: logits 0 (p = 0.5) for every pixel,
@@ -132,10 +136,14 @@ def test_config_errors_name_the_key(space, helpers):
     cfg.env.lidar.downsample = 20  # 54 observed beams, but the observation has 108
     with pytest.raises(ValueError, match="env.lidar.downsample"):
         build_agent(cfg, space, helpers.act_space)
-    with pytest.raises(ValueError, match="encoder.decoder.target"):
-        build_agent(root_cfg(helpers, "cnn_bev", target="pixels"), space, helpers.act_space)
+    with pytest.raises(ValueError, match="image_loss"):
+        build_agent(
+            root_cfg(helpers, "cnn_bev", "image", image_loss="l1"), space, helpers.act_space
+        )
+    with pytest.raises(Exception, match="encoder/decoder"):
+        compose(["encoder/decoder=pixels"])
     cfg = helpers.make_cfg()
-    cfg.encoder.decoder = {"target": "image", "image_loss": "bce"}
+    cfg.encoder.decoder = compose(["encoder=cnn_bev", "encoder/decoder=image"]).encoder.decoder
     with pytest.raises(ValueError, match="LiDAR image encoder"):
         build_agent(cfg, space, helpers.act_space)
     cfg = root_cfg(helpers, "cnn_polar")
@@ -144,7 +152,7 @@ def test_config_errors_name_the_key(space, helpers):
         build_agent(cfg, space, helpers.act_space)
     cfg = root_cfg(helpers, "cnn_polar")
     cfg.encoder.image.radius = 3.0
-    with pytest.raises(TypeError, match="encoder=cnn_polar"):
+    with pytest.raises(TypeError, match="PolarCNNEncoder.*radius"):
         build_agent(cfg, space, helpers.act_space)
 
 
@@ -152,7 +160,7 @@ def test_a_checkpointed_config_rebuilds_the_same_image_encoder_agent(space, help
     """A checkpoint stores the resolved config (f1exp/train.py): without the env and model nodes'
     interpolations, the agent it rebuilds must load the weights and act identically."""
     torch.manual_seed(0)
-    cfg = root_cfg(helpers, "cnn_bev", target="image", image_loss="bce")
+    cfg = root_cfg(helpers, "cnn_bev", decoder="image", image_loss="bce")
     agent = build_agent(cfg, space, helpers.act_space)
     saved = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
     torch.manual_seed(1)

@@ -3,10 +3,11 @@
 import numpy as np
 import torch
 
-from f1exp.collect import Collector, prefill_policy
+from f1exp.agents.build import make_policy, policy_context
 from f1exp.config import compose
 from f1exp.dreamer import Replay, build_agent
-from f1exp.vector import make_vector_env
+from f1exp.envs.vector import make_vector_env
+from f1exp.training.collector import Collector
 
 
 def test_world_model_loss_falls_on_recorded_driving():
@@ -26,11 +27,13 @@ def test_world_model_loss_falls_on_recorded_driving():
     replay = Replay.from_config(
         cfg.agent.replay, envs.single_observation_space, envs.single_action_space, 2, seed=0
     )
+    context = policy_context(cfg, envs.single_observation_space, rng=np.random.default_rng(0))
     collector = Collector(
-        envs, agent, replay, "cpu", prefill_policy(cfg, envs.single_observation_space), seed=0
+        envs, agent, replay, "cpu", lambda: make_policy(cfg.prefill, context), seed=0
     )
     for _ in range(150):  # FTG with action noise on the oval: 300 recorded env steps
-        collector.step(use_agent=False)
+        collector.send(use_agent=False)
+        collector.receive()
     envs.close()
     batch = replay.sample("cpu")
     losses = [agent.train_step(batch)["loss/world_model"] for _ in range(40)]

@@ -26,35 +26,34 @@ def test_observe_and_imagine_shapes(space, helpers):
     assert torch.equal(feat[0], wm.rssm.feat(deter[:, -1], stoch[:, -1]))
 
 
-def test_imagination_never_reads_observations(space, helpers):
+def test_imagination_steps_the_prior_with_the_policys_actions(space, helpers):
+    """One imagined step: the GRU core on the start state and the policy's action, then a
+    latent drawn from the prior at the new state (never the posterior, which needs an
+    observation): over many draws the class frequencies are the prior's probabilities."""
     wm = make_wm(space, helpers)
-    batch = helpers.random_batch(space, 2, 8)
+    rssm, N = wm.rssm, 20000
     with torch.no_grad():
-        deter, stoch, _, _ = wm.observe(batch)
-    start = (deter[:, -1].clone(), stoch[:, -1].clone())
-    actions = torch.rand(6, 2, 2) * 2 - 1
-    calls = iter(range(6))
+        deter, stoch, _, _ = wm.observe(helpers.random_batch(space, 1, 8))
+    start = deter[:, -1].expand(N, -1).clone(), stoch[:, -1].expand(N, -1, -1).clone()
+    action = torch.tensor([[0.5, -0.3]])
+    seen = []
 
     def policy(feat):
-        return actions[next(calls)]
+        seen.append(feat)
+        return action.expand(N, 2)
 
-    def rollout():
-        torch.manual_seed(1)
-        return wm.rssm.imagine(*start, policy, 6)[0]
-
-    first = rollout()
-    # Poison everything that belongs to observing: the batch, the encoder and the posterior.
-    for value in batch.values():
-        if value.dtype.is_floating_point:
-            value.fill_(float("nan"))
     with torch.no_grad():
-        for module in (wm.encoder, wm.rssm.post_deter, wm.rssm.post_tokens, wm.rssm.post_logit):
-            for p in module.parameters():
-                p.fill_(float("nan"))
-    calls = iter(range(6))
-    second = rollout()
-    assert torch.isfinite(second).all()
-    assert torch.equal(first, second)
+        feats, actions = rssm.imagine(*start, policy, 1)
+        expected = rssm.core(start[0][:1], start[1][:1], rssm.embed_action(action))
+        prior = rssm.prior_probs(expected)[0]
+    torch.testing.assert_close(seen[0], rssm.feat(*start))  # the policy saw the start state
+    assert torch.equal(actions[0], action.expand(N, 2))
+    D = rssm.deter
+    torch.testing.assert_close(feats[1, :, :D], expected.expand(N, -1))
+    onehot = feats[1, :, D:].view(N, rssm.stoch, rssm.classes)
+    assert torch.equal(onehot.sum(-1), torch.ones(N, rssm.stoch))
+    # 20000 draws: the standard error of a frequency is at most 0.0035.
+    assert (onehot.mean(0) - prior).abs().max() < 0.02
 
 
 def test_is_first_resets_the_state_mid_sequence(space, helpers):

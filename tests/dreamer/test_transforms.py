@@ -1,5 +1,6 @@
 import math
 
+import numpy as np
 import pytest
 import torch
 
@@ -23,12 +24,21 @@ def test_bins_are_symexp_spaced_symmetric_with_exact_zero():
     assert torch.equal(th.bins, -th.bins.flip(0))
 
 
+def twohot_vector(th: TwoHot, target: torch.Tensor) -> torch.Tensor:
+    """The twohot vector of each target, from the encoding the loss uses."""
+    below, above, w = th.encode(target)
+    probs = torch.zeros(*target.shape, th.bins.numel())
+    probs.scatter_add_(-1, below.unsqueeze(-1), w.unsqueeze(-1))
+    probs.scatter_add_(-1, above.unsqueeze(-1), (1 - w).unsqueeze(-1))
+    return probs
+
+
 def test_twohot_weights_between_two_bins_by_hand():
     # 5 bins: symexp(-2, -1, 0, 1, 2) = -(e^2 - 1), -(e - 1), 0, e - 1, e^2 - 1.
     th = TwoHot(5, 2.0)
     e1 = math.e - 1
     assert th.bins[3].item() == pytest.approx(e1, rel=1e-6)
-    probs = th.target_probs(torch.tensor([1.0]))[0]
+    probs = twohot_vector(th, torch.tensor([1.0]))[0]
     # 1.0 lies between bins 0 and e - 1: weight on 0 is (e - 1 - 1) / (e - 1).
     w_below = (e1 - 1.0) / e1
     assert probs.tolist() == pytest.approx([0.0, 0.0, w_below, 1 - w_below, 0.0], abs=1e-6)
@@ -42,13 +52,13 @@ def test_twohot_weights_between_two_bins_by_hand():
 def test_twohot_round_trip_and_outer_bins():
     th = TwoHot(255, 20.0)
     targets = torch.tensor([-12345.6, -3.3, -0.01, 0.0, 0.5, 7.0, 250.0, 1e5])
-    probs = th.target_probs(targets)
+    probs = twohot_vector(th, targets)
     assert torch.allclose(probs.sum(-1), torch.ones(len(targets)))
     assert torch.allclose(probs @ th.bins, targets, rtol=1e-5, atol=1e-5)
     # At most two neighbouring bins carry weight.
     nz = [torch.nonzero(p).flatten().tolist() for p in probs]
     assert all(len(i) <= 2 and (len(i) < 2 or i[1] - i[0] == 1) for i in nz)
-    beyond = th.target_probs(torch.tensor([1e12, -1e12]))
+    beyond = twohot_vector(th, torch.tensor([1e12, -1e12]))
     assert beyond[0, -1].item() == 1.0 and beyond[1, 0].item() == 1.0
 
 
@@ -63,13 +73,31 @@ def test_twohot_loss_gradient_matches_softmax_minus_target():
     logits = torch.randn(4, 255, requires_grad=True)
     target = torch.tensor([0.3, -2.0, 40.0, 0.0])
     th.loss(logits, target).sum().backward()
-    expected = torch.softmax(logits.detach(), -1) - th.target_probs(target)
+    expected = torch.softmax(logits.detach(), -1) - twohot_vector(th, target)
     assert torch.allclose(logits.grad, expected, atol=1e-6)
 
 
-def test_twohot_several_targets_are_a_weighted_sum():
+def numpy_twohot(target: float, bins: np.ndarray) -> np.ndarray:
+    """The twohot vector by hand: weights on the two bins around the target, linear in it."""
+    probs = np.zeros(len(bins))
+    t = min(max(float(target), bins[0]), bins[-1])
+    k = min(int(np.searchsorted(bins, t, side="right")) - 1, len(bins) - 2)
+    w = (bins[k + 1] - t) / (bins[k + 1] - bins[k])
+    probs[k], probs[k + 1] = w, 1.0 - w
+    return probs
+
+
+def test_twohot_loss_of_several_targets_against_a_numpy_cross_entropy():
     th = TwoHot(255, 20.0)
-    logits = torch.randn(6, 255)
-    a, b = torch.randn(6), torch.randn(6) * 10
-    both = th.loss(logits, a, b, scales=(1.0, 0.5))
-    assert torch.allclose(both, th.loss(logits, a) + 0.5 * th.loss(logits, b))
+    grid = np.linspace(-20.0, 20.0, 255)
+    bins = np.sign(grid) * np.expm1(np.abs(grid))  # symexp
+    logits = torch.randn(6, 255, dtype=torch.float64)
+    a = torch.tensor([0.3, -2.0, 40.0, 0.0, 1e9, -7.5])
+    b = torch.tensor([5.0, 0.01, -40.0, 3.0, 2.0, -1e9])
+    lp = torch.log_softmax(logits, -1).numpy()
+    expected = [
+        -(numpy_twohot(a[i], bins) @ lp[i]) - 0.5 * (numpy_twohot(b[i], bins) @ lp[i])
+        for i in range(6)
+    ]
+    both = th.loss(logits.float(), a, b, scales=(1.0, 0.5))
+    np.testing.assert_allclose(both.numpy(), expected, rtol=1e-5)

@@ -146,7 +146,7 @@ def test_render_rgb_array_headless():
 
 
 def test_new_random_track_each_episode():
-    e = f1exp.make_env("track=random", "track.new_each_episode=true")
+    e = f1exp.make_env("track=random", "env.new_track_each_episode=true")
     e.reset(seed=0)
     a = e.track.centerline.copy()
     e.reset()

@@ -87,7 +87,7 @@ def test_initialpose_resets_the_car_at_rest(bridge, memory_transport):
 
 def test_node_over_the_bridge_drives_exactly_like_the_policy_in_the_env(cfg, memory_transport):
     """Same seed, same backend: scan -> node -> /drive -> bridge retraces the env's rollout."""
-    from f1exp.drivers import build_policy
+    from f1exp.agents.build import build_policy
     from f1exp.envs.factory import build_env
 
     steps = 100

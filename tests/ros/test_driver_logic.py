@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from f1exp.agents.actions import ActionScaler
 from f1exp.agents.policy import Policy
+from f1exp.envs.actions import ActionScaler
 from f1exp.ros.driver import CommandLimits, DriverNode
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.sensors.lidar import LidarSensor, preprocess_scan

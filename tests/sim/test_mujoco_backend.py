@@ -9,9 +9,8 @@ import math
 import numpy as np
 import pytest
 from hydra.utils import instantiate
-from omegaconf import OmegaConf
 
-from f1exp.config import CONF_DIR
+from f1exp.config import group_option
 from f1exp.sensors.lidar import LidarSensor
 
 LIDAR = LidarSensor(1080, 4.7, 30.0, min_range=0.0, noise_std=0.0, offset=0.275)
@@ -20,18 +19,18 @@ ARENA = {"straight_length": 0.0, "radius": 6.0, "width": 8.0}
 
 
 def track(**overrides):
-    cfg = OmegaConf.load(CONF_DIR / "track" / "oval.yaml")
+    cfg = group_option("track", "oval")
     cfg.update(overrides)
     return instantiate(cfg)
 
 
 @pytest.fixture(scope="module")
 def vehicle():
-    return instantiate(OmegaConf.load(CONF_DIR / "vehicle" / "f1tenth.yaml"))
+    return instantiate(group_option("vehicle", "f1tenth"))
 
 
 def backend(the_track, vehicle, **overrides):
-    cfg = OmegaConf.load(CONF_DIR / "sim" / "mujoco.yaml")
+    cfg = group_option("sim", "mujoco")
     cfg.update(overrides)
     return instantiate(cfg)(track=the_track, vehicle=vehicle, lidar=LIDAR)
 
@@ -86,7 +85,7 @@ def test_car_stops_at_a_wall_and_collision_is_flagged(vehicle):
     oval = track()  # bottom straight at y = -5, outer wall at y = -6.1
     sim = backend(oval, vehicle)
     sim.reset(np.array([0.0, -5.0, -math.pi / 2]))  # facing the outer wall
-    nose = 0.5 * vehicle.length + sim.car.footprint_offset  # base_link to the front face
+    nose = 0.5 * vehicle.length + vehicle.body_offset  # base_link to the front face
     flags = []
     for _ in range(50):
         sim.step(0.0, 2.0)

@@ -10,9 +10,8 @@ import mujoco
 import numpy as np
 import pytest
 from hydra.utils import instantiate
-from omegaconf import OmegaConf
 
-from f1exp.config import CONF_DIR
+from f1exp.config import group_option
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.planar_rays import PlanarRayCaster
 from f1exp.sim.raycast import RayCaster
@@ -242,12 +241,12 @@ def check_vertex_sweep(walls, segments):
 
 @pytest.mark.parametrize("segments", [1, 10, 100_000])  # every vertex a seam; default; one strip
 def test_beams_through_and_beside_vertices_on_the_oval(segments):
-    track = instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"), straight_length=40.0)
+    track = instantiate(group_option("track", "oval"), straight_length=40.0)
     check_vertex_sweep([track.left_wall, track.right_wall], segments)
 
 
 def test_beams_through_and_beside_vertices_on_a_real_circuit(real_tracks):
-    cfg = OmegaConf.load(CONF_DIR / "track" / "csv.yaml")
+    cfg = group_option("track", "csv")
     cfg.path = str(real_tracks / "Spielberg_centerline.csv")
     track = instantiate(cfg)
     check_vertex_sweep([track.left_wall, track.right_wall], 10)
@@ -269,10 +268,10 @@ def planar_towards(walls, origins, directions, max_range):
 def test_planar_beams_through_and_beside_every_vertex(track_name, stride, request):
     """Every vertex of the 40 m oval (and every 5th origin of Spielberg's, to stay fast)."""
     if track_name == "oval":
-        cfg = OmegaConf.load(CONF_DIR / "track" / "oval.yaml")
+        cfg = group_option("track", "oval")
         track = instantiate(cfg, straight_length=40.0)
     else:
-        cfg = OmegaConf.load(CONF_DIR / "track" / "csv.yaml")
+        cfg = group_option("track", "csv")
         cfg.path = str(request.getfixturevalue("real_tracks") / "Spielberg_centerline.csv")
         track = instantiate(cfg)
     walls = [track.left_wall, track.right_wall]
@@ -292,7 +291,7 @@ def test_planar_beams_through_and_beside_every_vertex(track_name, stride, reques
 def test_beam_through_the_first_vertex_of_the_oval():
     # The reported case: the sensor right below the inner wall's first vertex (x = 0, y = -3.9 on
     # a 2.2 m wide road around y = -5), the middle of 3 beams over pi straight at it.
-    track = instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"), straight_length=40.0)
+    track = instantiate(group_option("track", "oval"), straight_length=40.0)
     walls = [track.left_wall, track.right_wall]
     np.testing.assert_array_equal(track.left_wall[0], [0.0, -3.9])
     sensor = lidar(beams=3, fov=np.pi)
@@ -303,7 +302,7 @@ def test_beam_through_the_first_vertex_of_the_oval():
 
 
 def test_planar_caster_refuses_a_non_finite_pose():
-    track = instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"))
+    track = instantiate(group_option("track", "oval"))
     rays = PlanarRayCaster([track.left_wall, track.right_wall], lidar(beams=3, fov=np.pi))
     with pytest.raises(ValueError, match="finite"):
         rays.cast(np.array([0.0, np.nan, 0.0]))

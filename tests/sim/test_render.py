@@ -4,19 +4,19 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 from hydra.utils import instantiate
-from omegaconf import OmegaConf
 
-from f1exp.config import CONF_DIR
+from f1exp.config import group_option
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim import render
 from f1exp.sim.render import render_topdown, save_trajectory_png
 
 W, H, MARGIN = 640, 480, 10
+F1TENTH = instantiate(group_option("vehicle", "f1tenth")).footprint
 
 
 @pytest.fixture(scope="module")
 def oval():
-    return instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"))
+    return instantiate(group_option("track", "oval"))
 
 
 def pixel(track, xy):
@@ -30,12 +30,14 @@ def pixel(track, xy):
 
 
 def test_road_off_road_and_car_pixels(oval):
-    img = render_topdown(oval, oval.pose_at(10.0), width=W, height=H, margin_px=MARGIN)
+    img = render_topdown(
+        oval, oval.pose_at(10.0), width=W, height=H, margin_px=MARGIN, footprint=F1TENTH
+    )
     assert img.shape == (H, W, 3) and img.dtype == np.uint8
     on_road = oval.pose_at(30.0)[:2]  # the centerline, far from the car
     assert tuple(img[pixel(oval, on_road)]) == render.ROAD
     assert tuple(img[pixel(oval, (0.0, 0.0))]) == render.OFF_ROAD  # the oval's infield
-    car_centre = oval.pose_at(10.0 + render.F1TENTH_FOOTPRINT.center_offset)[:2]
+    car_centre = oval.pose_at(10.0 + F1TENTH.center_offset)[:2]
     assert tuple(img[pixel(oval, car_centre)]) == render.CAR
 
 
@@ -43,7 +45,9 @@ def test_lidar_hits_are_drawn_on_the_walls(oval):
     lidar = LidarSensor(36, 4.7, 30.0, 0.0, 0.0, 0.275)
     pose = oval.pose_at(5.0)
     ranges = np.full(36, 1.0)  # pretend every beam hit something 1 m away
-    img = render_topdown(oval, pose, ranges, lidar, width=W, height=H, margin_px=MARGIN)
+    img = render_topdown(
+        oval, pose, ranges, lidar, width=W, height=H, margin_px=MARGIN, footprint=F1TENTH
+    )
     origin = pose[:2] + 0.275 * np.array([np.cos(pose[2]), np.sin(pose[2])])
     a = pose[2] + lidar.angles()
     hits = origin + np.stack([np.cos(a), np.sin(a)], axis=1)
@@ -51,7 +55,7 @@ def test_lidar_hits_are_drawn_on_the_walls(oval):
     assert colours <= {render.HIT, render.CAR}
     assert render.HIT in colours
     with pytest.raises(ValueError, match="lidar"):
-        render_topdown(oval, pose, ranges)
+        render_topdown(oval, pose, ranges, footprint=F1TENTH)
 
 
 def test_trajectory_coloured_by_speed(oval):

@@ -8,12 +8,11 @@ footprint cannot reach past the wall band's thickness from there).
 import numpy as np
 import pytest
 from hydra.utils import instantiate
-from omegaconf import OmegaConf
 
-from f1exp.config import CONF_DIR
+from f1exp.config import group_option
 from f1exp.sim.scene import Footprint, RayScene, WallScene, WallSpec
 from f1exp.sim.wall_pieces import away_from_road, validate_walls, wall_pieces
-from f1exp.tracks.geometry import distance_to_polyline, point_in_polygon, polylines_cross
+from f1exp.tracks.geometry import nearest_on_segments, point_in_polygon, polylines_cross, segments
 
 THICKNESS = 0.05
 F1TENTH = Footprint(length=0.58, width=0.31, center_offset=0.1651)
@@ -67,7 +66,7 @@ def test_pieces_never_reach_into_the_road_at_acute_tips():
     n = away_from_road([outer, island])[1]
     points, pieces = piece_points(island, n)
     assert len(pieces.polygons) > 0  # the tips were clipped: the test exercises clipping
-    on_wall = distance_to_polyline(points, island) < 1e-9
+    on_wall = np.abs(nearest_on_segments(points, *segments(island))[2]) < 1e-9
     assert np.all(point_in_polygon(points, island) | on_wall)
     # The clipped pieces still back every segment: its midpoint, nudged behind, is in a piece.
     for k, poly in zip(pieces.poly_index, pieces.polygons, strict=True):
@@ -129,11 +128,11 @@ def track_footprints(track):
 
 
 def test_footprint_check_on_the_oval():
-    track_footprints(instantiate(OmegaConf.load(CONF_DIR / "track" / "oval.yaml")))
+    track_footprints(instantiate(group_option("track", "oval")))
 
 
 def test_footprint_check_on_spielberg(real_tracks):
-    cfg = OmegaConf.load(CONF_DIR / "track" / "csv.yaml")
+    cfg = group_option("track", "csv")
     cfg.path = str(real_tracks / "Spielberg_centerline.csv")
     track_footprints(instantiate(cfg))
 

@@ -7,17 +7,17 @@ import pytest
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-from f1exp.config import CONF_DIR
+from f1exp.config import group_option
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.dynamics import GRAVITY
 
-VEHICLE = instantiate(OmegaConf.load(CONF_DIR / "vehicle" / "f1tenth.yaml"))
+VEHICLE = instantiate(group_option("vehicle", "f1tenth"))
 LIDAR = LidarSensor(beams=3, fov=math.pi, max_range=30.0, min_range=0.0, noise_std=0.0,
                     offset=0.275)  # fmt: skip
 
 
 def oval(**shape):
-    return instantiate(OmegaConf.merge(OmegaConf.load(CONF_DIR / "track" / "oval.yaml"), shape))
+    return instantiate(OmegaConf.merge(group_option("track", "oval"), shape))
 
 
 CIRCLE = oval(straight_length=0.0, radius=6.0, width=8.0)
@@ -25,7 +25,7 @@ STRAIGHT = oval(straight_length=40.0, radius=5.0, width=2.2)  # s = 0: 20 m of s
 
 
 def backend(track, **overrides):
-    cfg = OmegaConf.merge(OmegaConf.load(CONF_DIR / "sim" / "single_track.yaml"), overrides)
+    cfg = OmegaConf.merge(group_option("sim", "single_track"), overrides)
     return instantiate(cfg)(track=track, vehicle=VEHICLE, lidar=LIDAR)
 
 
@@ -85,7 +85,7 @@ def test_steady_cornering_yaw_rate_is_the_linear_bicycle_model():
     run(sim, delta, v, 6.0)
     p = VEHICLE
     k_us = (1.0 / p.C_Sf - 1.0 / p.C_Sr) / (p.mu * GRAVITY)
-    cog_speed, slip = sim.cog_state[3], sim.cog_state[6]
+    cog_speed, slip = sim._s[3], sim._s[6]  # the model's CoG state (x, y, delta, v, psi, r, beta)
     assert cog_speed == pytest.approx(v, rel=1e-6)  # the speed controller holds the CoG speed
     assert sim.state.speed == pytest.approx(v * math.cos(slip), rel=1e-9)  # along the heading
     assert sim.state.yaw_rate == pytest.approx(v * delta / (p.wheelbase + k_us * v * v), rel=1e-4)
@@ -146,7 +146,7 @@ def test_bang_bang_controller_chatters_within_one_rate_step():
 def test_contact_stops_the_car_at_the_wall():
     sim = backend(STRAIGHT)
     sim.reset(np.array([0.0, -5.0, math.pi / 2]))  # facing the left wall at y = -3.9
-    front = VEHICLE.length / 2 + 0.1651  # footprint.center_offset of the config
+    front = VEHICLE.length / 2 + VEHICLE.body_offset  # base_link to the front face
     for _ in range(50):
         state = sim.step(0.0, 2.0)
         if sim.collision:

@@ -31,6 +31,7 @@ FORD = VehicleParams(
     v_max=50.8,
     width=1.674,  # unused by the dynamics
     length=4.298,
+    body_offset=0.3048 * 4.667707,  # unused by the dynamics
 )
 U = (0.15, 0.63 * GRAVITY)  # the published tests' input: steering rate, acceleration
 

@@ -18,6 +18,8 @@ import pytest
 from hydra.utils import get_method
 from omegaconf import OmegaConf
 
+from f1exp.config import group_option
+
 CONF_TRACK = Path(__file__).resolve().parents[2] / "conf" / "track"
 SHARED = Path(__file__).resolve().parents[3] / "shared" / "tracks" / "f1tenth_racetracks"
 
@@ -30,7 +32,7 @@ def check():
 
 def track_config(name: str, **overrides):
     """conf/track/<name>.yaml with some keys replaced."""
-    return OmegaConf.merge(OmegaConf.load(CONF_TRACK / f"{name}.yaml"), overrides)
+    return OmegaConf.merge(group_option("track", name), overrides)
 
 
 @pytest.fixture(scope="session")

@@ -9,6 +9,7 @@ import pytest
 from hydra.utils import get_method, instantiate
 from omegaconf import OmegaConf
 
+from f1exp.config import group_option
 from f1exp.tracks import Track
 
 CONF_TRACK = Path(__file__).resolve().parents[2] / "conf" / "track"
@@ -21,7 +22,7 @@ def test_the_three_options_exist():
 
 @pytest.mark.parametrize("option", OPTIONS)
 def test_yaml_keys_are_the_factory_parameters(option):
-    cfg = OmegaConf.load(CONF_TRACK / f"{option}.yaml")
+    cfg = group_option("track", option)
     factory = get_method(cfg._target_)
     params = inspect.signature(factory).parameters
     keys = set(cfg) - {"_target_"}
@@ -30,7 +31,7 @@ def test_yaml_keys_are_the_factory_parameters(option):
 
 @pytest.mark.parametrize("option", OPTIONS)
 def test_instantiates_with_hydra(option, request):
-    cfg = OmegaConf.load(CONF_TRACK / f"{option}.yaml")
+    cfg = group_option("track", option)
     if option == "csv":
         circuits = request.getfixturevalue("circuits_dir")
         cfg.path = str(circuits / "Spielberg_centerline.csv")
@@ -40,9 +41,9 @@ def test_instantiates_with_hydra(option, request):
 
 
 def test_csv_and_random_keys():
-    csv = OmegaConf.load(CONF_TRACK / "csv.yaml")
+    csv = group_option("track", "csv")
     assert OmegaConf.is_missing(csv, "path") and csv.scale == 1.0
-    random = OmegaConf.load(CONF_TRACK / "random.yaml")
-    assert isinstance(random.seed, int) and random.new_each_episode is False
+    random = group_option("track", "random")
+    assert isinstance(random.seed, int)
     # The default training track: about 60-100 m of 2.2 m wide road.
     assert 60 <= random.length <= 100 and random.width == 2.2

@@ -127,9 +127,8 @@ def test_pose_at_round_trip():
     np.testing.assert_allclose(np.cos(pose[:, 2] - heading), 1.0, atol=1e-5)
     # On the centerline: the vertex itself, facing along the tangent.
     np.testing.assert_allclose(track.pose_at(0.0), [R, 0.0, np.pi / 2], atol=1e-9)
-    assert track.heading_at(track.length / 4) == pytest.approx(np.pi, abs=1e-9) or (
-        track.heading_at(track.length / 4) == pytest.approx(-np.pi, abs=1e-9)
-    )
+    heading = track.pose_at(track.length / 4)[2]
+    assert abs(heading) == pytest.approx(np.pi, abs=1e-9)
 
 
 def test_hint_matches_global_search_and_stays_local():

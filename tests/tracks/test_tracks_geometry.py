@@ -69,9 +69,6 @@ def test_nearest_on_segments_signed_distance(check):
     np.testing.assert_allclose(
         geometry.nearest_on_segments(q, *geometry.segments(poly))[2], check.signed_distance(q, poly)
     )
-    np.testing.assert_allclose(
-        geometry.distance_to_polyline(q, poly), np.abs(check.signed_distance(q, poly))
-    )
 
 
 def test_point_in_polygon_l_shape():
@@ -80,13 +77,10 @@ def test_point_in_polygon_l_shape():
     assert geometry.point_in_polygon(q, l_shape).tolist() == [True, True, True, False, False, False]
 
 
-def test_lengths_areas_and_turning():
+def test_lengths_and_areas():
     np.testing.assert_allclose(geometry.cumulative_length(SQUARE), [0, 1, 2, 3, 4])
     assert geometry.signed_area(SQUARE) == pytest.approx(1.0)
     assert geometry.signed_area(SQUARE[::-1]) == pytest.approx(-1.0)
-    hexagon = np.stack([np.cos(np.arange(6) * np.pi / 3), np.sin(np.arange(6) * np.pi / 3)], 1)
-    np.testing.assert_allclose(geometry.turning_angles(hexagon), np.pi / 3)
-    np.testing.assert_allclose(geometry.turning_angles(hexagon[::-1]), -np.pi / 3)
 
 
 def test_resample_closed_square():

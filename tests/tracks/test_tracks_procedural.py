@@ -107,8 +107,6 @@ def test_random_track_is_deterministic(make_track, random_tracks):
 
 
 def test_random_track_options(make_track, random_tracks):
-    assert random_tracks["default"].new_each_episode is False
-    assert make_track("random", new_each_episode=True).new_each_episode is True
     longer = make_track("random", seed=1, length=120.0, width=1.6)
     assert longer.length == pytest.approx(120.0, rel=1e-3)
     np.testing.assert_allclose(longer.w_left, 0.8)

@@ -1,9 +1,9 @@
-"""Evaluation episodes on a vector env: N envs (e.g. worker processes) driven side by side.
+"""Evaluation episodes: drive a policy in one env, or N policies side by side in a vector env.
 
-The vector counterpart of `f1exp.rollout.run_episode`, with the same EpisodeResult per episode.
-Env i runs its episodes back to back with its own policy (policies keep per-episode state, so
-one instance per env); the vector env must use next-step autoreset (f1exp.vector): the step
-after an episode's last one returns the next episode's first observation and ignores the action.
+In a vector env, env i runs its episodes back to back with its own policy (policies keep
+per-episode state, so one instance per env); the vector env must use next-step autoreset
+(f1exp.envs.vector): the step after an episode's last one returns the next episode's first
+observation and ignores the action.
 """
 
 from __future__ import annotations
@@ -13,23 +13,20 @@ from collections.abc import Sequence
 import numpy as np
 
 from f1exp.agents.policy import Policy
-from f1exp.rollout import EpisodeResult
-from f1exp.vector import VECTOR_INFO_KEYS as KEYS  # what a vector env passes on
+from f1exp.envs.vector import VECTOR_INFO_KEYS as KEYS  # what a vector env passes on
+from f1exp.evaluation.record import EpisodeResult, episode_record
 
 
-def _result(info_rows: list[dict], steps: int) -> EpisodeResult:
-    last = info_rows[-1]
-    return EpisodeResult(
-        laps=int(last["lap"]),
-        lap_times=[float(t) for t in last["lap_times"]],
-        collision=bool(last["collision"]),
-        progress=float(last["total_progress"]),
-        steps=steps,
-        wrong_way=bool(last["wrong_way"]),
-        time=float(last["time"]),
-        trajectory=np.asarray([r["pose"][:2] for r in info_rows]),
-        speeds=np.asarray([r["speed"] for r in info_rows]),
-    )
+def run_episode(env, policy: Policy, seed: int | None = None) -> EpisodeResult:
+    obs, info = env.reset(seed=seed)
+    policy.reset()
+    infos, total = [info], 0.0
+    terminated = truncated = False
+    while not (terminated or truncated):
+        obs, reward, terminated, truncated, info = env.step(policy.act(obs))
+        infos.append(info)
+        total += float(reward)
+    return episode_record(infos, total)
 
 
 def run_vector_episodes(
@@ -47,7 +44,7 @@ def run_vector_episodes(
     obs, infos = envs.reset(seed=None if seed is None else [seed + i for i in range(n)])
     results: list[list[EpisodeResult]] = [[] for _ in range(n)]
     rows = [[{k: infos[k][i] for k in KEYS}] for i in range(n)]
-    steps = [0] * n
+    returns = [0.0] * n
     restarting = [False] * n
     for p in policies:
         p.reset()
@@ -61,18 +58,18 @@ def run_vector_episodes(
                 for i in range(n)
             ]
         )
-        obs, _, terminated, truncated, infos = envs.step(actions)
+        obs, reward, terminated, truncated, infos = envs.step(actions)
         for i in range(n):
             row = {k: infos[k][i] for k in KEYS}
             if restarting[i]:  # this step was the autoreset: a new episode's first observation
                 restarting[i] = False
-                rows[i], steps[i] = [row], 0
+                rows[i], returns[i] = [row], 0.0
                 policies[i].reset()
                 continue
             rows[i].append(row)
-            steps[i] += 1
+            returns[i] += float(reward[i])
             if terminated[i] or truncated[i]:
                 if len(results[i]) < episodes_per_env:
-                    results[i].append(_result(rows[i], steps[i]))
+                    results[i].append(episode_record(rows[i], returns[i]))
                 restarting[i] = True
     return results

@@ -14,15 +14,19 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 
-class Logger:
-    def __init__(self, run_dir: Path, cfg: DictConfig, total_steps: int, start_step: int = 0):
+class TensorBoardLogger:
+    """`logger=tensorboard` (conf/logger/tensorboard.yaml): events under run_dir / dir."""
+
+    def __init__(
+        self, run_dir: Path, total_steps: int, dir: str, flush_secs: int, start_step: int = 0
+    ):
         from torch.utils.tensorboard import SummaryWriter
         from tqdm import tqdm
 
         self.writer = SummaryWriter(
-            str(run_dir / cfg.logger.dir),
+            str(Path(run_dir) / dir),
             purge_step=start_step if start_step > 0 else None,
-            flush_secs=int(cfg.logger.flush_secs),
+            flush_secs=int(flush_secs),
         )
         self.bar = tqdm(total=total_steps, initial=start_step, unit="step", dynamic_ncols=True)
         self._means: dict[str, list[float]] = defaultdict(list)

@@ -1,7 +1,8 @@
 """The normalised action space shared by the env, every policy and the ROS 2 node.
 
 An action is (steering, speed) in [-1, 1]^2: steering = a0 * steer_max (symmetric limits) and the
-target speed maps a1 linearly from [-1, 1] onto [v_min, v_max] (ARCHITECTURE.md, "Contracts").
+target speed maps a1 linearly from [-1, 1] onto [v_min, v_max]: the contract every driver, the
+replay and the ROS node rely on.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from f1exp.agents.actions import ActionScaler
+from f1exp.envs.actions import ActionScaler
 
 
 def test_action_scaling_matches_contract():

@@ -1,0 +1,41 @@
+"""Build the configured driver as a Policy: `agent.policy` is a `_partial_` config node whose
+factory is called with a PolicyContext (`agent=ftg`: FollowTheGap; `agent=dreamer`: the
+checkpoint's agent, DreamerPolicy.from_checkpoint)."""
+
+from __future__ import annotations
+
+import numpy as np
+from hydra.utils import instantiate
+from omegaconf import DictConfig
+
+from f1exp.agents.policy import Policy, PolicyContext
+from f1exp.envs.factory import build_actions, build_lidar
+
+
+def policy_context(
+    cfg: DictConfig, observation_space, device: str = "cpu", rng: np.random.Generator | None = None
+) -> PolicyContext:
+    return PolicyContext(
+        observation_space=observation_space,
+        lidar=build_lidar(cfg.env),
+        downsample=int(cfg.env.lidar.downsample),
+        actions=build_actions(cfg.env),
+        env=cfg.env,
+        device=str(device),
+        rng=rng,
+    )
+
+
+def make_policy(node: DictConfig, context: PolicyContext) -> Policy:
+    """The policy a `_partial_` config node names, completed with `context`."""
+    policy = instantiate(node, _convert_="all")(context=context)
+    if not isinstance(policy, Policy):
+        raise TypeError(f"{node.get('_target_')} built {type(policy).__name__}, not a Policy")
+    return policy
+
+
+def build_policy(cfg: DictConfig, observation_space, device: str = "cpu") -> Policy:
+    """The policy of `agent=...` (cfg.agent.policy) for an env's observation space."""
+    if cfg.agent.get("policy") is None:
+        raise ValueError(f"agent={cfg.agent.get('name')} has no agent.policy node to drive with")
+    return make_policy(cfg.agent.policy, policy_context(cfg, observation_space, device))

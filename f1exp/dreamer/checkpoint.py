@@ -1,0 +1,118 @@
+"""Checkpoint files: written atomically, read with errors that say what is wrong and where.
+
+A checkpoint holds the agent's state (modules, optimiser) and the composed config it was trained
+with; the trainer adds what its run needs to continue (f1exp.training.checkpoint). Configs saved
+by older versions are brought up to date on reading (`upgrade_config`).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+FORMAT = "f1exp-checkpoint-v1"
+REQUIRED = ("format", "config", "agent", "counters")
+
+
+class CheckpointError(RuntimeError):
+    pass
+
+
+def save_checkpoint(path: Path, payload: dict[str, Any]) -> None:
+    """torch.save to a temporary file in the same folder, fsync, then rename over `path`:
+    a crash (or SIGKILL) mid-write leaves the previous checkpoint intact."""
+    import torch
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    with open(tmp, "wb") as f:
+        torch.save({"format": FORMAT, **payload}, f)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: Path, map_location: str = "cpu") -> dict[str, Any]:
+    import torch
+
+    path = Path(path)
+    if path.is_dir():
+        path = path / "checkpoint.pt"
+    if not path.exists():
+        raise CheckpointError(f"checkpoint not found: {path}")
+    try:
+        payload = torch.load(path, map_location=map_location, weights_only=False)
+    except Exception as e:  # truncated zip, not a torch file, ...
+        raise CheckpointError(f"checkpoint {path} is corrupt or not a checkpoint: {e}") from e
+    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+        raise CheckpointError(f"{path} is not an f1exp checkpoint (expected format {FORMAT})")
+    missing = [k for k in REQUIRED if k not in payload]
+    if missing:
+        raise CheckpointError(f"checkpoint {path} lacks {missing}")
+    payload["config"] = upgrade_config(payload["config"])
+    return payload
+
+
+# Settings added after checkpoints existed, with the value that reproduces how the old runs
+# trained (the key was absent, so the code of the day did this).
+ADDED_SETTINGS = {"agent.actor_input_grad": True}
+# Encoder nodes saved with a `name` (before encoders were chosen by `_target_`).
+LEGACY_ENCODERS = {
+    "mlp": "f1exp.dreamer.encoders.MLPEncoder",
+    "cnn_polar": "f1exp.dreamer.lidar_encoders.PolarCNNEncoder",
+    "cnn_bev": "f1exp.dreamer.lidar_encoders.BirdsEyeCNNEncoder",
+    "conv1d": "f1exp.dreamer.lidar_encoders.ScanConv1dEncoder",
+}
+LEGACY_DECODERS = {
+    "scan": {"_target_": "f1exp.dreamer.decoders.MLPDecoder", "_partial_": True},
+    "image": {"_target_": "f1exp.dreamer.lidar_decoders.LidarImageDecoder", "_partial_": True},
+}
+LEARNER = {"_target_": "f1exp.dreamer.agent.DreamerAgent", "_partial_": True}
+
+
+def upgrade_config(config: dict[str, Any]) -> dict[str, Any]:
+    """A saved config (plain dict) in today's shape: the settings it predates filled in as the
+    old code behaved, its encoder and learner named by `_target_`."""
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.create(config)
+    for key, value in ADDED_SETTINGS.items():
+        parent = key.rsplit(".", 1)[0]
+        if OmegaConf.select(cfg, parent) is not None and OmegaConf.select(cfg, key) is None:
+            OmegaConf.update(cfg, key, value)
+    agent, encoder = cfg.get("agent"), cfg.get("encoder")
+    if agent is not None and "learner" not in agent:
+        agent.learner = LEARNER
+    if encoder is not None and "_target_" not in encoder and "name" in encoder:
+        name = encoder.pop("name")
+        if name not in LEGACY_ENCODERS:
+            raise CheckpointError(f"saved config names an unknown encoder {name!r}")
+        encoder["_target_"], encoder["_partial_"] = LEGACY_ENCODERS[name], True
+        old = encoder.pop("decoder", None) or {"target": "scan"}
+        decoder = dict(LEGACY_DECODERS[old["target"]])
+        if old["target"] == "image":
+            decoder["image_loss"] = old["image_loss"]
+        encoder["decoder"] = decoder
+    return OmegaConf.to_container(cfg)
+
+
+def check_compatible(saved_cfg, cfg, path: Path, keys, prefix: str = "") -> None:
+    """Refuse a checkpoint whose config differs from `cfg` at any of `keys` (e.g. lidar.fov);
+    `prefix` is the nodes' place in the root config, for the message."""
+    from omegaconf import OmegaConf
+
+    def plain(node):
+        if OmegaConf.is_config(node):
+            return OmegaConf.to_container(node, resolve=True)
+        return node
+
+    for key in keys:
+        a = plain(OmegaConf.select(saved_cfg, key))
+        b = plain(OmegaConf.select(cfg, key))
+        if a != b:
+            raise CheckpointError(
+                f"checkpoint {path} was trained with {prefix}{key}={a}, "
+                f"but the config has {prefix}{key}={b}"
+            )

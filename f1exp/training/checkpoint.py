@@ -1,0 +1,52 @@
+"""The trainer's checkpoint: the agent, the replay, the counters and the RNG states, with the
+config the run trains with, in one file written atomically (f1exp.dreamer.checkpoint)."""
+
+from __future__ import annotations
+
+import random
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from f1exp.dreamer.checkpoint import load_checkpoint, save_checkpoint
+
+
+@dataclass
+class Counters:
+    step: int = 0  # env steps over all envs
+    updates: int = 0
+    episodes: int = 0
+
+
+def save_run(path: Path, cfg: DictConfig, agent, replay, ratio, counters: Counters) -> None:
+    import torch
+
+    save_checkpoint(
+        path,
+        {
+            "config": OmegaConf.to_container(cfg, resolve=True),
+            "agent": agent.state_dict(),
+            "replay": replay.state_dict(),
+            "counters": {**asdict(counters), "ratio": ratio.state_dict()},
+            "rng": {"python": random.getstate(), "torch": torch.get_rng_state()},
+        },
+    )
+
+
+def load_run(run_dir: Path) -> dict:
+    """The payload of run_dir/checkpoint.pt (errors name the file)."""
+    return load_checkpoint(Path(run_dir) / "checkpoint.pt")
+
+
+def restore_run(payload: dict, agent, replay, ratio) -> Counters:
+    """Put the saved state back into the freshly built agent, replay and ratio."""
+    import torch
+
+    agent.load_state_dict(payload["agent"])
+    replay.load_state_dict(payload["replay"])
+    saved = payload["counters"]
+    ratio.load_state_dict(saved["ratio"])
+    random.setstate(payload["rng"]["python"])
+    torch.set_rng_state(payload["rng"]["torch"])
+    return Counters(**{k: saved[k] for k in ("step", "updates", "episodes")})

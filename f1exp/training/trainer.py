@@ -1,0 +1,174 @@
+"""The training loop: act in N envs with one batched policy call, store the steps, run as many
+updates as the train ratio says, log, evaluate, checkpoint. `resume=RUN_DIR` continues a run
+(its step counter, replay, optimiser and TensorBoard curves) from RUN_DIR/checkpoint.pt.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import random
+import time
+from pathlib import Path
+
+import numpy as np
+from hydra.core.hydra_config import HydraConfig
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+log = logging.getLogger(__name__)
+
+
+def configure_torch(cfg: DictConfig):
+    """Choose the device and thread count before torch builds its thread pools."""
+    import torch
+
+    from f1exp.envs.vector import torch_threads_beside_workers
+
+    threads = cfg.trainer.torch_threads
+    if threads == "auto":
+        threads = len(os.sched_getaffinity(0))
+        if cfg.trainer.workers == "process":  # the workers step while torch updates
+            threads = torch_threads_beside_workers(threads, int(cfg.trainer.num_envs))
+    torch.set_num_threads(int(threads))
+    device = cfg.device
+    if device == "auto":
+        device = "cuda" if torch.cuda.is_available() else "cpu"
+    return torch.device(device)
+
+
+def train(cfg: DictConfig, run_dir: Path) -> dict:
+    device = configure_torch(cfg)
+    import torch
+
+    from f1exp.agents.build import make_policy, policy_context
+    from f1exp.dreamer import Ratio, Replay, build_agent, param_summary
+    from f1exp.envs.vector import make_vector_env
+    from f1exp.training.checkpoint import Counters, load_run, restore_run, save_run
+    from f1exp.training.collector import Collector
+    from f1exp.training.periodic_eval import PeriodicEvaluator
+    from f1exp.training.schedule import Every
+
+    saved = None
+    if cfg.resume is not None:
+        saved = load_run(Path(cfg.resume))
+        cfg = resumed_config(cfg, OmegaConf.create(saved["config"]))
+    t = cfg.trainer
+    # numpy randomness is drawn from explicit Generators (envs, replay, prefill), seeded there.
+    random.seed(int(cfg.seed))
+    torch.manual_seed(int(cfg.seed))
+
+    train_env_cfg = cfg.copy()
+    train_env_cfg.env.start.mode = t.start_mode
+    envs = make_vector_env(train_env_cfg, int(t.num_envs), str(t.workers))
+    obs_space = envs.single_observation_space
+    agent = build_agent(cfg, obs_space, envs.single_action_space, device)
+    replay = Replay.from_config(
+        cfg.agent.replay, obs_space, envs.single_action_space, envs.num_envs, seed=int(cfg.seed)
+    )
+    ratio = Ratio(float(t.train_ratio), int(cfg.agent.replay.batch * cfg.agent.replay.length))
+    log.info(param_summary(agent))
+
+    counters = Counters()
+    if saved is not None:
+        counters = restore_run(saved, agent, replay, ratio)
+        log.info(
+            "resumed %s at env step %d (%d updates)", cfg.resume, counters.step, counters.updates
+        )
+
+    logger = instantiate(cfg.logger)(
+        run_dir=run_dir, total_steps=int(t.steps), start_step=counters.step
+    )
+    logger.config(cfg)
+    prefill = policy_context(cfg, obs_space, rng=np.random.default_rng(int(cfg.seed)))
+    collector = Collector(
+        envs,
+        agent,
+        replay,
+        device,
+        lambda: make_policy(cfg.prefill, prefill),
+        seed=int(cfg.seed) + counters.step,
+    )
+    evaluator = PeriodicEvaluator(cfg, agent, device, run_dir)
+    log_due = Every(int(t.log_every), counters.step)
+    eval_due = Every(int(t.eval_every), counters.step)
+    checkpoint_due = Every(int(t.checkpoint_every), counters.step)
+
+    def checkpoint() -> None:
+        save_run(run_dir / "checkpoint.pt", cfg, agent, replay, ratio, counters)
+
+    first_lap_step = None
+    final = {}
+    started = time.time()
+    try:
+        while counters.step < int(t.steps):
+            explore = counters.step >= int(t.prefill_steps)
+            collector.send(use_agent=explore)  # worker envs step during the updates below
+            counters.step += int(t.num_envs)
+            step = counters.step
+            if len(replay) >= int(t.train_after):
+                for _ in range(ratio(step)):
+                    logger.accumulate(agent.train_step(replay.sample(device)))
+                    counters.updates += 1
+            for ep in collector.receive():
+                counters.episodes += 1
+                logger.scalar("episode/return", ep.reward, step)
+                logger.scalar("episode/length", ep.steps, step)
+                logger.scalar("episode/progress", ep.progress, step)
+                for lap_time in ep.lap_times:
+                    logger.scalar("episode/lap_time", lap_time, step)
+                logger.progress(step, progress=f"{ep.progress:.2f}")
+
+            if log_due(step):
+                logger.write_means(step)
+                logger.rates(step, counters.updates)
+                logger.progress(step)
+            if eval_due(step):
+                final = evaluator(step, logger)
+                if first_lap_step is None and final["total_laps"] > 0:
+                    first_lap_step = step
+                    minutes = (time.time() - started) / 60
+                    log.info("first collision-free eval lap at step %d (%.1f min)", step, minutes)
+                    logger.scalar("eval/first_lap_minutes", minutes, step)
+            if checkpoint_due(step):
+                checkpoint()
+        final = evaluator(counters.step, logger)
+        checkpoint()
+        logger.hparams(hyperparameters(cfg), {k: v for k, v in final.items() if v is not None})
+    finally:
+        logger.close()
+        envs.close()
+    log.info(
+        "done: %d env steps, %d updates, %d episodes -> %s",
+        counters.step,
+        counters.updates,
+        counters.episodes,
+        run_dir,
+    )
+    return {
+        "step": counters.step,
+        "updates": counters.updates,
+        "first_lap_step": first_lap_step,
+        **final,
+    }
+
+
+def resumed_config(cfg: DictConfig, saved_cfg: DictConfig) -> DictConfig:
+    """A resumed run continues with the config it was trained with; of the command line's
+    overrides only trainer.steps (how far to go) applies, the others are ignored, loudly."""
+    overrides = HydraConfig.get().overrides.task if HydraConfig.initialized() else []
+    ignored = [o for o in overrides if not o.startswith(("resume=", "trainer.steps=", "hydra."))]
+    if ignored:
+        log.warning("resume: using the run's saved config; ignoring overrides %s", ignored)
+    if any(o.startswith("trainer.steps=") for o in overrides):
+        saved_cfg.trainer.steps = cfg.trainer.steps
+    saved_cfg.resume = cfg.resume
+    return saved_cfg
+
+
+def hyperparameters(cfg: DictConfig) -> dict:
+    """The group choices (encoder=..., model=...) and main numbers of this run."""
+    choices = HydraConfig.get().runtime.choices if HydraConfig.initialized() else {}
+    out = {g: str(choices.get(g)) for g in ("track", "sim", "reward", "model", "encoder")}
+    out.update(train_ratio=float(cfg.trainer.train_ratio), seed=int(cfg.seed))
+    return out
