@@ -128,7 +128,7 @@ def test_sigkilled_run_resumes_from_its_last_checkpoint(tmp_path):
     proc.wait(timeout=30)
     import torch
 
-    saved_step = torch.load(ckpt, weights_only=False)["counters"]["step"]
+    saved_step = torch.load(ckpt, weights_only=True)["counters"]["step"]
     run(
         [
             sys.executable,
@@ -138,7 +138,7 @@ def test_sigkilled_run_resumes_from_its_last_checkpoint(tmp_path):
             f"trainer.steps={saved_step + 100}",
         ]
     )
-    resumed = torch.load(ckpt, weights_only=False)["counters"]["step"]
+    resumed = torch.load(ckpt, weights_only=True)["counters"]["step"]
     assert resumed >= saved_step + 100
 
 

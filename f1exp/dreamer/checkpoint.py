@@ -1,13 +1,21 @@
 """Checkpoint files: written atomically, read with errors that say what is wrong and where.
 
 A checkpoint holds the agent's state (modules, optimiser) and the composed config it was trained
-with; the trainer adds what its run needs to continue (f1exp.training.checkpoint). Configs saved
-by older versions are brought up to date on reading (`upgrade_config`).
+with; the trainer adds what its run needs to continue (f1exp.training.checkpoint). Everything in
+it is a tensor or a plain value (numbers, strings, lists, dicts), so it is read weights-only:
+opening someone else's file never runs code from it. Configs saved by older versions are brought
+up to date on reading (`upgrade_config`); files of versions that pickled numpy arrays are
+refused with the command that converts one you trust:
+
+    uv run python -m f1exp.dreamer.checkpoint --convert-trusted OLD.pt NEW.pt
 """
 
 from __future__ import annotations
 
+import argparse
 import os
+import pickle
+import re
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +51,16 @@ def load_checkpoint(path: Path, map_location: str = "cpu") -> dict[str, Any]:
     if not path.exists():
         raise CheckpointError(f"checkpoint not found: {path}")
     try:
-        payload = torch.load(path, map_location=map_location, weights_only=False)
+        payload = torch.load(path, map_location=map_location, weights_only=True)
+    except pickle.UnpicklingError as e:  # an object other than tensors and plain values
+        found = re.search(r"GLOBAL (\S+)", str(e))
+        raise CheckpointError(
+            f"checkpoint {path} holds objects that a weights-only read refuses "
+            f"({found.group(1) if found else 'not a tensor or plain value'}); "
+            "if it is an f1exp checkpoint from before "
+            "weights-only reading and you trust it, convert it: uv run python -m "
+            f"f1exp.dreamer.checkpoint --convert-trusted {path} NEW.pt"
+        ) from e
     except Exception as e:  # truncated zip, not a torch file, ...
         raise CheckpointError(f"checkpoint {path} is corrupt or not a checkpoint: {e}") from e
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
@@ -116,3 +133,40 @@ def check_compatible(saved_cfg, cfg, path: Path, keys, prefix: str = "") -> None
                 f"checkpoint {path} was trained with {prefix}{key}={a}, "
                 f"but the config has {prefix}{key}={b}"
             )
+
+
+def _tensors_for_arrays(obj):
+    import numpy as np
+    import torch
+
+    if isinstance(obj, np.ndarray):
+        return torch.from_numpy(obj.copy())
+    if isinstance(obj, dict):
+        return {k: _tensors_for_arrays(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return type(obj)(_tensors_for_arrays(v) for v in obj)
+    return obj
+
+
+def convert_trusted(src: Path, dst: Path) -> None:
+    """Rewrite an old checkpoint (numpy arrays pickled) as one that reads weights-only. This
+    unpickles `src` fully, which can run code from it: only for files you trust."""
+    import torch
+
+    payload = torch.load(src, map_location="cpu", weights_only=False)
+    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+        raise CheckpointError(f"{src} is not an f1exp checkpoint (expected format {FORMAT})")
+    save_checkpoint(dst, {k: v for k, v in _tensors_for_arrays(payload).items() if k != "format"})
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description="Convert a trusted old f1exp checkpoint.")
+    ap.add_argument("--convert-trusted", nargs=2, metavar=("OLD", "NEW"), type=Path, required=True)
+    args = ap.parse_args()
+    convert_trusted(*args.convert_trusted)
+    load_checkpoint(args.convert_trusted[1])  # reads weights-only now
+    print(f"wrote {args.convert_trusted[1]}")
+
+
+if __name__ == "__main__":
+    main()

@@ -157,8 +157,9 @@ class Replay:
 
     def state_dict(self) -> dict:
         filled = slice(None) if self.count == self.size else slice(0, self.count)
+        # Tensors, not numpy arrays: checkpoints are read weights-only (f1exp.dreamer.checkpoint)
         return {
-            "data": {k: v[:, filled].copy() for k, v in self.data.items()},
+            "data": {k: torch.from_numpy(v[:, filled].copy()) for k, v in self.data.items()},
             "pos": self.pos,
             "count": self.count,
             "rng": self.rng.bit_generator.state,
@@ -167,6 +168,7 @@ class Replay:
     def load_state_dict(self, state: Mapping) -> None:
         count = int(state["count"])
         for key, value in state["data"].items():
+            value = value.numpy() if isinstance(value, torch.Tensor) else np.asarray(value)
             if key not in self.data:
                 raise KeyError(f"replay state has unknown field {key!r}")
             if value.shape[0] != self.num_envs or value.shape[2:] != self.data[key].shape[2:]:

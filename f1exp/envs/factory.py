@@ -77,8 +77,19 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
     )
 
 
-def make_env(*overrides: str, render_mode: str | None = None) -> RaceEnv:
-    """`f1exp.make_env("track=oval", "env.lidar.beams=540")`: the trainer's config, composed."""
+def make_env(*overrides: str, render_mode: str | None = None, **choices) -> RaceEnv:
+    """The trainer's config, composed, as an env:
+
+        f1exp.make_env("track=oval", "env.lidar.beams=540")
+        gymnasium.make("f1exp/Race-v0", track="oval", sim="single_track",
+                       overrides=["env.lidar.beams=540"])
+
+    Keyword arguments choose config groups (`track="oval"` is the override `track=oval`);
+    `overrides` (gymnasium.make's spelling of the positional ones) adds any other override."""
     from f1exp.config import compose
 
-    return build_env(compose(overrides), render_mode=render_mode)
+    extra = choices.pop("overrides", ())
+    if isinstance(extra, str):
+        raise TypeError(f"overrides must be a list of 'key=value' strings, got {extra!r}")
+    groups = [f"{group}={option}" for group, option in choices.items()]
+    return build_env(compose([*groups, *overrides, *extra]), render_mode=render_mode)

@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from f1exp.envs.actions import ActionScaler
+from f1exp.envs.inputs import ActionCheck, check_on_road, check_reset_options
 from f1exp.envs.laps import LapCounter
 from f1exp.envs.rewards import Reward, StepContext
 from f1exp.sensors.lidar import LidarSensor
@@ -42,10 +43,45 @@ class EpisodeRules:
 
 
 class RaceEnv(gym.Env):
-    """Observation: see f1exp.sensors.observation. Action: Box(-1, 1, (2,)) = (steering, speed).
+    """One F1TENTH car racing laps of one closed track, driven from its LiDAR.
 
-    `track_factory(seed)` is given when the track should change every episode (random tracks);
-    `sim_factory(track)` builds the backend for a track.
+    Build it from the config (`f1exp.make_env(*overrides)`, or `gymnasium.make("f1exp/Race-v0",
+    track="oval", sim="single_track", overrides=["env.lidar.beams=540"])`).
+
+    Action space: `Box(-1, 1, (2,), float32)` = (steering, speed). Steering angle = a0 x
+    env.action.steer_max; target speed = a1 mapped linearly from [-1, 1] onto [env.action.v_min,
+    env.action.v_max]. Out-of-range components are clipped before anything sees them (simulator,
+    every reward term, the next observation). A non-finite component is replaced, steering by 0
+    (straight ahead) and speed by the allowed speed closest to standstill, and counted in
+    info["nonfinite_actions"]: rewards and observations stay finite. An action of another shape
+    than (2,) is a ValueError.
+
+    Observation space: Dict of float32 vectors (f1exp.sensors.observation): `lidar` (the scan
+    min-pooled to env.lidar.beams / env.lidar.downsample beams, range / max_range in [0, 1]),
+    `speed` (m/s / env.speed_scale), `steering` (angle / steer_max), `prev_action` (2,).
+
+    Rewards: the weighted sum of the reward group's terms (conf/reward/), each term's weighted
+    value in info["reward_terms"].
+
+    Starting state: without options, base_link on the track at env.start.s (or uniformly random
+    along it, env.start.mode=random) and env.start.lateral, facing along the centerline, at
+    env.start.speed. Reset options (others are a ValueError, and the env stays usable):
+    `pose` [x, y, yaw] (finite, on the road: the car is placed exactly there) and `speed` (m/s,
+    finite, >= 0).
+
+    Episode end: terminated on a collision (env.terminate_on_collision) or on driving
+    env.wrong_way.distance backwards (env.wrong_way.terminate); truncated at env.time_limit
+    seconds or after env.max_laps laps.
+
+    Info (after reset and every step): pose [x, y, yaw] of base_link, speed (m/s along the
+    heading), scan (the full simulated scan in metres, noise included, clipped to the range),
+    progress (fraction of the current lap), total_progress (laps driven, fractional), lap
+    (completed laps), lap_times (s), collision, wrong_way, time (s), nonfinite_actions (action
+    components replaced this episode); after a step also reward_terms.
+
+    Arguments: `sim_factory(track)` builds the backend for a track; `track_factory(seed)` is
+    given when the track changes every episode (env.new_track_each_episode); `footprint` is the
+    car's body, drawn by `render()`.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
@@ -78,6 +114,8 @@ class RaceEnv(gym.Env):
         self.speed_scale = speed_scale
         self.observation_space = observation_space(lidar.beams, downsample)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        self.check_action = ActionCheck(actions)
+        self.nonfinite_actions = 0
         self._use_track(track)
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.sim.control_dt)}
 
@@ -91,18 +129,19 @@ class RaceEnv(gym.Env):
     # -- gymnasium API -------------------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        pose, speed = check_reset_options(options, self.rules.start_speed)
         super().reset(seed=seed)
         if self.track_factory is not None:
             self._use_track(self.track_factory(int(self.np_random.integers(2**31))))
-        options = options or {}
-        if "pose" in options:
-            pose = np.asarray(options["pose"], dtype=np.float64).reshape(3)
+        if pose is not None:
+            check_on_road(pose, self.track)
         else:
             s0 = self.rules.start_s
             if self.rules.start_mode == "random":
                 s0 = float(self.np_random.uniform(0.0, self.track.length))
             pose = self.track.pose_at(s0, self.rules.start_lateral)
-        state = self.sim.reset(pose, speed=float(options.get("speed", self.rules.start_speed)))
+        state = self.sim.reset(pose, speed=speed)
+        self.nonfinite_actions = 0
         self.t = 0.0
         self.steps = 0
         self.prev_action = np.zeros(2, dtype=np.float32)
@@ -114,7 +153,9 @@ class RaceEnv(gym.Env):
         return self._observe(state, scan), self._info(state, scan, collision=False)
 
     def step(self, action):
-        action = np.asarray(action, dtype=np.float32).reshape(2)
+        clean = self.check_action(action)
+        action = clean.action
+        self.nonfinite_actions += clean.replaced
         steer, speed = self.actions.to_command(action)
         state = self.sim.step(steer, speed)
         self.t += self.sim.control_dt
@@ -142,7 +183,7 @@ class RaceEnv(gym.Env):
             prev_action=self.prev_action,
         )
         reward, parts = self.reward(ctx)
-        self.prev_action = np.minimum(np.maximum(action, -1.0), 1.0)  # np.clip: 3x the overhead
+        self.prev_action = action
 
         wrong_way = self.laps.wrong_way
         terminated = (collision and self.rules.terminate_on_collision) or (
@@ -202,4 +243,5 @@ class RaceEnv(gym.Env):
             "collision": collision,
             "wrong_way": self.laps.wrong_way,
             "time": self.t,
+            "nonfinite_actions": self.nonfinite_actions,
         }
