@@ -13,19 +13,32 @@ import logging
 from pathlib import Path
 
 import hydra
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
+from f1exp.cli import entry_point
 from f1exp.config import CONF_DIR, set_search_root
 
 log = logging.getLogger(__name__)
 
 
 def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
-    from f1exp.evaluation import evaluation_config, run_episodes, summarize
+    from hydra.core.hydra_config import HydraConfig
 
+    from f1exp.agents.build import device_of
+    from f1exp.evaluation import evaluation_config, run_episodes, summarize
+    from f1exp.evaluation.provenance import ignored_with_checkpoint, provenance
+
+    hydra = HydraConfig.get() if HydraConfig.initialized() else None
+    if cfg.agent.get("learner") is not None and cfg.checkpoint is not None and hydra:
+        ignored = ignored_with_checkpoint(list(hydra.overrides.task))
+        if ignored:
+            raise ValueError(
+                f"{ignored}: the checkpoint brings its own agent, model and encoder, so these "
+                "overrides would be ignored; drop them (train a new agent to change them)"
+            )
+    device = device_of(cfg)
     cfg = evaluation_config(cfg)
-    track, episodes = run_episodes(cfg)
+    track, episodes = run_episodes(cfg, device)
     for k, result in enumerate(episodes):
         laps = [round(t, 2) for t in result.lap_times]
         log.info(
@@ -38,7 +51,12 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
             title = f"{cfg.agent.name} on {track.name}: {result.laps} laps {laps} s"
             png = out_dir / f"trajectory_{k}.png"
             save_trajectory_png(track, result.trajectory, result.speeds, png, title=title)
-    results = {"episodes": [e.to_json() for e in episodes], "summary": summarize(episodes)}
+    sim = hydra.runtime.choices.get("sim") if hydra else None
+    results = {
+        "provenance": provenance(cfg, sim, track.name, device),
+        "episodes": [e.to_json() for e in episodes],
+        "summary": summarize(episodes),
+    }
     (out_dir / "results.json").write_text(json.dumps(results, indent=2))
     log.info("summary: %s", results["summary"])
     log.info("wrote %s", out_dir / "results.json")
@@ -47,7 +65,7 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
 def _main(cfg: DictConfig) -> None:
-    evaluate(cfg, Path(HydraConfig.get().runtime.output_dir))
+    entry_point("f1exp-eval", evaluate)(cfg)
 
 
 def main() -> None:

@@ -10,21 +10,26 @@ import sys
 from pathlib import Path
 
 import hydra
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
+from f1exp.cli import entry_point, require_run_dir
 from f1exp.config import CONF_DIR, set_search_root
+
+
+def _train(cfg: DictConfig, run_dir: Path) -> dict:
+    from f1exp.training.trainer import train
+
+    return train(cfg, run_dir)
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
 def _main(cfg: DictConfig) -> None:
-    from f1exp.training.trainer import train
-
-    train(cfg, Path(HydraConfig.get().runtime.output_dir))
+    entry_point("f1exp-train", _train)(cfg)
 
 
 def main() -> None:
     set_search_root()
+    require_run_dir("f1exp-train", sys.argv[1:])
     resume = [a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("resume=")]
     if resume and not any(a.startswith("hydra.run.dir=") for a in sys.argv):
         sys.argv.append(f"hydra.run.dir={resume[-1]}")

@@ -102,6 +102,31 @@ def test_trained_agent_evaluates_and_refuses_other_observations(smoke_run, tmp_p
     assert done.returncode != 0 and "env.lidar.downsample" in done.stderr
 
 
+def test_evaluation_records_its_provenance_and_honours_the_device(smoke_run, tmp_path):
+    import hashlib
+    import json
+
+    import torch
+
+    path = smoke_run / "checkpoint.pt"
+    base = [sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke"]
+    base += [f"checkpoint={path}", "eval.episodes=1", "eval.render_png=false"]
+    run([*base, "device=cpu", f"hydra.run.dir={tmp_path / 'ok'}"])
+    record = json.loads((tmp_path / "ok" / "results.json").read_text())["provenance"]
+    assert record["agent"] == "dreamer" and record["device"] == "cpu"
+    assert record["checkpoint"]["path"] == str(path.resolve())
+    assert record["checkpoint"]["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert record["track"] == "oval" and record["sim"] == "single_track"
+    assert record["f1exp_version"] and len(record["git_commit"] or "x" * 40) == 40
+    saved = torch.load(path, weights_only=True, mmap=True)["config"]
+    assert record["config"]["model"] == saved["model"]  # the agent's own, as evaluated
+    assert record["config"]["eval"]["episodes"] == 1
+    if not torch.cuda.is_available():  # device=cuda is passed on, not ignored: it fails here
+        done = subprocess.run([*base, "device=cuda", f"hydra.run.dir={tmp_path / 'gpu'}"],
+                              capture_output=True, text=True, timeout=300)  # fmt: skip
+        assert done.returncode == 2 and "CUDA" in done.stderr
+
+
 def test_resume_continues_step_counter_and_curves(smoke_run):
     before = max(e.step for e in scalars(smoke_run).Scalars("perf/env_steps_per_s"))
     run([sys.executable, "-m", "f1exp.train", f"resume={smoke_run}", "trainer.steps=600"])

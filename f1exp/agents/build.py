@@ -34,6 +34,18 @@ def make_policy(node: DictConfig, context: PolicyContext) -> Policy:
     return policy
 
 
+def device_of(cfg: DictConfig) -> str:
+    """cfg.device, with `auto` = CUDA when present (learned agents only), else CPU."""
+    device = str(cfg.device)
+    if device != "auto":
+        return device
+    if cfg.agent.get("learner") is None:  # a hand-written driver runs no torch
+        return "cpu"
+    import torch
+
+    return "cuda" if torch.cuda.is_available() else "cpu"
+
+
 def build_policy(cfg: DictConfig, observation_space, device: str = "cpu") -> Policy:
     """The policy of `agent=...` (cfg.agent.policy) for an env's observation space."""
     if cfg.agent.get("policy") is None:

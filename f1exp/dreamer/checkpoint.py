@@ -115,6 +115,18 @@ def upgrade_config(config: dict[str, Any]) -> dict[str, Any]:
     return OmegaConf.to_container(cfg)
 
 
+def saved_config(path: Path) -> dict[str, Any]:
+    """The (upgraded) config a checkpoint was trained with, read without loading its tensors
+    into memory (memory-mapped)."""
+    import torch
+
+    try:
+        payload = torch.load(Path(path), map_location="cpu", weights_only=True, mmap=True)
+    except Exception as e:  # noqa: BLE001 - load_checkpoint has already named the problem
+        raise CheckpointError(f"checkpoint {path}: cannot read its config: {e}") from e
+    return upgrade_config(payload["config"])
+
+
 def check_compatible(saved_cfg, cfg, path: Path, keys, prefix: str = "") -> None:
     """Refuse a checkpoint whose config differs from `cfg` at any of `keys` (e.g. lidar.fov);
     `prefix` is the nodes' place in the root config, for the message."""

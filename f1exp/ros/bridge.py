@@ -24,6 +24,7 @@ import numpy as np
 from hydra.utils import instantiate
 from omegaconf import DictConfig
 
+from f1exp.cli import entry_point
 from f1exp.config import CONF_DIR, set_search_root
 from f1exp.envs.laps import LapCounter
 from f1exp.ros.convert import quaternion_msg, time_msg, yaw_of
@@ -225,9 +226,7 @@ def run_bridge(
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
 def _main(cfg: DictConfig) -> None:
-    from hydra.core.hydra_config import HydraConfig
-
-    run_bridge(cfg, Path(HydraConfig.get().runtime.output_dir))
+    entry_point("f1exp-sim-bridge", run_bridge)(cfg)
 
 
 def main() -> None:

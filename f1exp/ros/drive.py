@@ -18,6 +18,7 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig
 
 from f1exp.agents.policy import Policy
+from f1exp.cli import entry_point
 from f1exp.config import CONF_DIR, set_search_root
 from f1exp.ros.convert import time_msg
 from f1exp.ros.driver import CommandLimits, DriverNode
@@ -36,7 +37,7 @@ def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = 
     lidar = build_lidar(cfg.env)
     downsample = int(cfg.env.lidar.downsample)
     if policy is None:
-        from f1exp.agents.build import build_policy
+        from f1exp.agents.build import build_policy, device_of
 
         threads = cfg.ros.driver.get("torch_threads")
         if threads is not None and cfg.agent.name != "ftg":
@@ -44,7 +45,7 @@ def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = 
 
             torch.set_num_threads(int(threads))
 
-        policy = build_policy(cfg, observation_space(lidar.beams, downsample))
+        policy = build_policy(cfg, observation_space(lidar.beams, downsample), device_of(cfg))
     d = cfg.ros.driver
     vehicle = instantiate(cfg.vehicle)
     cap = math.inf if d.max_speed is None else float(d.max_speed)
@@ -100,7 +101,7 @@ def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
 def _main(cfg: DictConfig) -> None:
-    run_driver(cfg)
+    entry_point("f1exp-drive", lambda cfg, run_dir: run_driver(cfg))(cfg)
 
 
 def main() -> None:

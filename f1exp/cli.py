@@ -1,0 +1,148 @@
+"""What every entry point does around its job: check the composed config before anything is
+built, turn a user's mistake into one line naming the key, file or value (exit status 2), and
+leave no empty run folder behind. F1EXP_DEBUG=1 shows the traceback instead."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, ListConfig, OmegaConf
+
+DEBUG = "F1EXP_DEBUG"
+# Counts that must be at least 1 (or 0) whatever the experiment; every other number is checked
+# by the object that uses it, with its key in the message.
+AT_LEAST = {
+    "trainer.steps": 1,
+    "trainer.num_envs": 1,
+    "trainer.log_every": 1,
+    "trainer.eval_every": 1,
+    "trainer.checkpoint_every": 1,
+    "trainer.prefill_steps": 0,
+    "trainer.train_after": 0,
+    "eval.episodes": 1,
+    "eval.laps": 1,
+    "eval.num_envs": 1,
+    "env.lidar.beams": 1,
+    "env.lidar.downsample": 1,
+    "seed": 0,
+}
+
+
+class ConfigValueError(ValueError):
+    """A config value of the wrong type or out of range; the message names the key."""
+
+
+def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
+    """The function @hydra.main wraps: check the config, run `job(cfg, run_dir)`, report."""
+
+    def run(cfg: DictConfig) -> Any:
+        from hydra.core.hydra_config import HydraConfig
+
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        try:
+            check_config(cfg, HydraConfig.get().overrides.task)
+            return job(cfg, run_dir)
+        except Exception as err:  # noqa: BLE001 - every failure becomes one line, or a traceback
+            if os.environ.get(DEBUG):
+                raise
+            remove_if_empty(run_dir)
+            fail(name, one_line(err))
+
+    return run
+
+
+def fail(name: str, message: str) -> None:
+    print(f"{name}: error: {message}  ({DEBUG}=1 for the traceback)", file=sys.stderr)
+    sys.exit(2)
+
+
+def one_line(err: BaseException) -> str:
+    text = " ".join(line.strip() for line in str(err).splitlines() if line.strip())
+    kind = type(err).__name__
+    return text if text.startswith(kind) else f"{kind}: {text}"
+
+
+def remove_if_empty(run_dir: Path) -> None:
+    """Delete a run folder that holds only what Hydra wrote on starting (.hydra, the log)."""
+    if not run_dir.is_dir():
+        return
+    produced = [p for p in run_dir.iterdir() if p.name != ".hydra" and p.suffix != ".log"]
+    if not produced:
+        shutil.rmtree(run_dir, ignore_errors=True)
+
+
+def check_config(cfg: DictConfig, overrides: list[str]) -> None:
+    """Before any env or model is built: no value left missing (???), every key=value from
+    the command line of the type its default has, the counts of AT_LEAST in range."""
+    missing = sorted(OmegaConf.missing_keys(cfg))
+    if missing:
+        raise ConfigValueError(
+            f"missing config value(s) {missing}: give them on the command line, "
+            f"e.g. {missing[0]}=..."
+        )
+    defaults = _defaults_for(overrides)
+    for override in overrides:
+        key, _, _ = override.partition("=")
+        key = key.lstrip("+~")
+        if "/" in key or "@" in key or key.startswith("hydra.") or defaults is None:
+            continue
+        if OmegaConf.select(defaults, key, default=None) is None:
+            continue  # a group choice, a new key (+key=...) or a default of null
+        _check_type(key, OmegaConf.select(defaults, key), OmegaConf.select(cfg, key))
+    for key, low in AT_LEAST.items():
+        value = OmegaConf.select(cfg, key, default=None)
+        if value is None:
+            continue
+        whole = isinstance(value, int | float) and not isinstance(value, bool)
+        if not (whole and float(value).is_integer() and value >= low):
+            raise ConfigValueError(f"{key}={value!r}: must be an integer >= {low}")
+
+
+def _defaults_for(overrides: list[str]) -> DictConfig | None:
+    """The config composed with the command line's group choices alone: each key's default."""
+    from f1exp.config import compose
+
+    choices = [o for o in overrides if "=" in o and "." not in o.partition("=")[0]]
+    try:
+        return compose(choices)
+    except Exception:  # noqa: BLE001 - the real composition already succeeded; skip the check
+        return None
+
+
+def _check_type(key: str, default: Any, value: Any) -> None:
+    def kind(v):
+        if isinstance(v, bool):
+            return "a boolean"
+        if isinstance(v, int | float):
+            return "a number"
+        if isinstance(v, ListConfig | list):
+            return "a list"
+        if isinstance(v, DictConfig | dict):
+            return "a config node"
+        return None  # strings and None accept anything the object behind them can read
+
+    want = kind(default)
+    if want is None or value is None:
+        return
+    if want == "a number" and isinstance(default, int) and isinstance(value, float):
+        if not value.is_integer():
+            raise ConfigValueError(f"{key}={value!r}: must be an integer (default {default})")
+        return
+    if kind(value) != want:
+        raise ConfigValueError(f"{key}={value!r}: must be {want} (default {default!r})")
+
+
+def require_run_dir(name: str, argv: list[str]) -> None:
+    """resume=RUN_DIR must name an existing run with a checkpoint: checked before Hydra
+    creates any folder, so a typo creates nothing."""
+    resume = [a.split("=", 1)[1] for a in argv if a.startswith("resume=")]
+    if resume and resume[-1] not in ("null", "None"):
+        path = Path(resume[-1])
+        if not (path / "checkpoint.pt").is_file():
+            what = "is not a folder" if not path.is_dir() else "holds no checkpoint.pt"
+            fail(name, f"resume={path}: {what} (give the run folder f1exp-train wrote)")
