@@ -11,3 +11,4 @@ path: ???
 scale: 1.0  # multiplies coordinates and widths (0.1: a full-size TUMFTM circuit at F1TENTH scale)
 smoothing: 0.4  # m, standard deviation of the periodic Gaussian smoothing along the track
 min_points: 10  # fewest data rows accepted
+max_vertices: 200000  # most resampled vertices (50 km at 0.25 m): more means track.scale is off

@@ -36,7 +36,12 @@ class ActionCheck:
         self.fallback = (0.0, float(actions.to_action(0.0, slowest)[1]))
 
     def __call__(self, action) -> CleanAction:
-        a = np.asarray(action, dtype=np.float32)
+        try:  # float64: a finite value beyond float32's range is clipped, not taken for inf
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):  # ragged or not numbers
+            raise ValueError(
+                f"action must have shape (2,) = (steering, speed) in [-1, 1], got {action!r}"
+            ) from None
         if a.shape != (2,):
             raise ValueError(
                 f"action must have shape (2,) = (steering, speed) in [-1, 1], got shape {a.shape}"

@@ -66,6 +66,9 @@ class ScanMatcher:
             log.error("refusing scans of %s: zero angle_increment (model: %s)", scan, model)
             return None
         angles = angle_min + increment * np.arange(n)
+        if not np.all(np.abs(angles) <= 2.0 * np.pi):  # one turn either way covers any scanner
+            log.error("refusing scans of %s: angles beyond +-2 pi (model: %s)", scan, model)
+            return None
         if n == len(self.model_angles):
             error = float(np.max(np.abs(angles - self.model_angles)))
             if error <= self.tolerance:

@@ -80,6 +80,7 @@ def preprocess_scan(ranges: np.ndarray, max_range: float, downsample: int) -> np
     # Pool first, then clean the pooled values: fmin skips NaN, so a group's minimum is its
     # smallest number (NaN only if all are NaN), and cleaning commutes with the minimum: the same
     # result as cleaning every beam first, at a tenth of the work.
-    r = np.fmin.reduce(r.reshape(-1, downsample), axis=1).astype(np.float32)
+    with np.errstate(over="ignore"):  # a finite range beyond float32 becomes inf: max range
+        r = np.fmin.reduce(r.reshape(-1, downsample), axis=1).astype(np.float32)
     r = np.fmax(np.fmin(r, max_range), 0.0)  # NaN, +inf -> max_range; -inf, negative -> 0
     return (r / max_range).astype(np.float32)

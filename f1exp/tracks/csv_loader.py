@@ -94,6 +94,7 @@ def load_csv(
     spacing: float,
     smoothing: float,
     min_points: int,
+    max_vertices: int,
     width_tolerance: float,
     gap_share: float,
     min_half_width: float,
@@ -107,6 +108,7 @@ def load_csv(
     smoothing: standard deviation of the periodic Gaussian smoothing along the track, m
         (0 keeps the resampled raw shape).
     min_points: fewest data rows accepted.
+    max_vertices: most resampled vertices accepted (length / spacing).
     width_tolerance, gap_share, min_half_width, project_window: see Track.
     """
     # Under Hydra the working directory may be the run's output folder: a relative path means
@@ -124,6 +126,14 @@ def load_csv(
     if len(rows) < min_points:
         raise TrackError(f"{len(rows)} centerline points, need at least {min_points}", path)
     raw = rows[:, :2] * scale
+    length = float(geometry.cumulative_length(raw)[-1])
+    if not length / spacing <= max_vertices:
+        raise TrackError(
+            f"the centerline is {length:.4g} m long: {length / spacing:.3g} vertices at "
+            f"track.spacing={spacing} m exceed track.max_vertices={max_vertices} "
+            "(a full-size circuit needs track.scale=0.1)",
+            path,
+        )
     crossings = geometry.self_intersections(raw)
     if len(crossings):
         i, j = (int(v) for v in crossings[0])

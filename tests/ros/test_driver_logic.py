@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from f1exp.agents.policy import Policy
 from f1exp.envs.actions import ActionScaler
@@ -168,3 +172,51 @@ def test_reset_topics_forget_the_policy_state(rig, memory_transport):
     assert policy.seen[-1]["steering"][0] == 0.0 and np.all(policy.seen[-1]["prev_action"] == 0)
     t.deliver("/initialpose", t.msgs.PoseWithCovarianceStamped())
     assert policy.resets == 2
+
+
+# ----- fuzzing the LaserScan decoding (hypothesis; 1,000 cases: uv run pytest -m slow) -------
+# Any beam count, angles and ranges give a finite command or a refused scan (the watchdog then
+# stops the car): never an exception, never a non-finite observation.
+
+ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True, width=32)
+CASES = [200, pytest.param(1000, marks=pytest.mark.slow)]
+SCANS = st.tuples(
+    st.one_of(st.just(1080), st.integers(0, 1500)),
+    st.one_of(st.just(-2.35), ANY_FLOAT),
+    st.one_of(st.just(4.7 / 1079), st.floats(-0.1, 0.1), ANY_FLOAT),
+    st.lists(ANY_FLOAT, min_size=1, max_size=8),
+)
+
+
+@pytest.mark.parametrize("examples", CASES)
+def test_any_laserscan_gives_a_finite_command_or_none(rig, memory_transport, examples):
+    t = memory_transport
+    m = t.msgs
+    node, policy, _ = rig(action=(0.3, 0.2))
+
+    health = [HealthCheck.too_slow, HealthCheck.function_scoped_fixture]
+
+    @settings(max_examples=examples, deadline=None, database=None, suppress_health_check=health)
+    @given(SCANS)
+    def check(case):
+        n, angle_min, increment, values = case
+        before_obs, before_drives = len(policy.seen), len(t.published.get("/drive", []))
+        msg = m.LaserScan(
+            header=m.Header(stamp=m.Time(sec=1, nanosec=0), frame_id="laser"),
+            angle_min=angle_min,
+            angle_increment=increment,
+            ranges=list(np.resize(np.array(values, dtype=np.float64), n)),
+        )
+        t.deliver("/scan", msg)
+        published = t.published.get("/drive", [])[before_drives:]
+        if len(policy.seen) == before_obs:  # refused
+            assert not published
+            return
+        obs = policy.seen[-1]
+        assert all(np.isfinite(v).all() for v in obs.values())
+        assert 0.0 <= obs["lidar"].min() and obs["lidar"].max() <= 1.0
+        assert len(published) == 1
+        drive = published[0].drive
+        assert math.isfinite(drive.steering_angle) and math.isfinite(drive.speed)
+
+    check()
