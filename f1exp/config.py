@@ -9,12 +9,19 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-CONF_DIR = REPO_ROOT / "conf"
+# In a checkout conf/, experiments/ and sweeps/ sit beside the package; an installed wheel
+# carries them inside it (pyproject.toml, force-include).
+CONFIG_ROOT = (
+    REPO_ROOT
+    if (REPO_ROOT / "conf" / "config.yaml").is_file()
+    else Path(__file__).parent / "_config"
+)
+CONF_DIR = CONFIG_ROOT / "conf"
 
 
 def set_search_root() -> None:
     """Let conf/config.yaml find experiments/ and sweeps/: its hydra.searchpath reads F1EXP_ROOT."""
-    os.environ.setdefault("F1EXP_ROOT", str(REPO_ROOT))
+    os.environ.setdefault("F1EXP_ROOT", str(CONFIG_ROOT))
 
 
 def compose(overrides: Sequence[str] = ()) -> DictConfig:

@@ -53,6 +53,7 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
         max_laps=None if env_cfg.max_laps is None else int(env_cfg.max_laps),
         wrong_way_distance=float(env_cfg.wrong_way.distance),
         wrong_way_terminate=bool(env_cfg.wrong_way.terminate),
+        max_start_speed=float(vehicle.v_max),
     )
     track_factory = None
     if env_cfg.new_track_each_episode:

@@ -54,7 +54,9 @@ class ActionCheck:
         return CleanAction(np.array(values, dtype=np.float32), replaced)
 
 
-def check_reset_options(options: Mapping | None, default_speed: float) -> tuple:
+def check_reset_options(
+    options: Mapping | None, default_speed: float, max_speed: float = math.inf
+) -> tuple:
     """(pose or None, speed) from reset options {"pose": [x, y, yaw], "speed": m/s}."""
     options = {} if options is None else options
     if not isinstance(options, Mapping):
@@ -70,8 +72,10 @@ def check_reset_options(options: Mapping | None, default_speed: float) -> tuple:
         speed = float(speed)
     except (TypeError, ValueError):
         raise ValueError(f"reset option 'speed' must be a number (m/s), got {speed!r}") from None
-    if not (math.isfinite(speed) and speed >= 0.0):
-        raise ValueError(f"reset option 'speed' must be finite and >= 0 m/s, got {speed}")
+    if not (math.isfinite(speed) and 0.0 <= speed <= max_speed):
+        raise ValueError(
+            f"reset option 'speed' must be in [0, {max_speed}] m/s (vehicle.v_max), got {speed}"
+        )
     pose = options.get("pose")
     if pose is not None:
         try:

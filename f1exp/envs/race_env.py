@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -32,6 +33,7 @@ class EpisodeRules:
     max_laps: int | None
     wrong_way_distance: float
     wrong_way_terminate: bool
+    max_start_speed: float = math.inf  # m/s a reset may ask for: the vehicle's top speed
 
     def __post_init__(self) -> None:
         if self.start_mode not in ("fixed", "random"):
@@ -67,7 +69,7 @@ class RaceEnv(gym.Env):
     along it, env.start.mode=random) and env.start.lateral, facing along the centerline, at
     env.start.speed. Reset options (others are a ValueError, and the env stays usable):
     `pose` [x, y, yaw] (finite, on the road: the car is placed exactly there) and `speed` (m/s,
-    finite, >= 0).
+    from 0 to vehicle.v_max).
 
     Episode end: terminated on a collision (env.terminate_on_collision) or on driving
     env.wrong_way.distance backwards (env.wrong_way.terminate); truncated at env.time_limit
@@ -129,7 +131,9 @@ class RaceEnv(gym.Env):
     # -- gymnasium API -------------------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        pose, speed = check_reset_options(options, self.rules.start_speed)
+        pose, speed = check_reset_options(
+            options, self.rules.start_speed, self.rules.max_start_speed
+        )
         super().reset(seed=seed)
         if self.track_factory is not None:
             self._use_track(self.track_factory(int(self.np_random.integers(2**31))))

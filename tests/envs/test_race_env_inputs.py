@@ -64,8 +64,9 @@ def test_actions_of_another_shape_are_refused(env, shape):
         ({"pose": [100.0, 100.0, 0.0]}, "'pose'.*off the road"),
         ({"pose": [0.0, -5.0]}, "'pose'.*shape"),
         ({"pos": POSE}, r"unknown reset option.*'pos'"),
-        ({"speed": np.nan}, "'speed'.*finite"),
-        ({"speed": -1.0}, "'speed'.*>= 0"),
+        ({"speed": np.nan}, r"'speed'.*\[0, 20.0\]"),
+        ({"speed": -1.0}, r"'speed'.*\[0, 20.0\]"),
+        ({"speed": 1e39}, r"'speed'.*vehicle.v_max"),
         ({"speed": "fast"}, "'speed'.*number"),
     ],
 )
