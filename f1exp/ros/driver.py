@@ -21,6 +21,7 @@ import numpy as np
 
 from f1exp.agents.policy import Policy
 from f1exp.envs.actions import ActionScaler
+from f1exp.envs.inputs import ActionCheck
 from f1exp.ros.convert import time_msg
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.ros.settings import RosSettings
@@ -81,6 +82,7 @@ class DriverNode:
         self.speed_scale = speed_scale
         self.limits = limits
         self.matcher = matcher
+        self.check_action = ActionCheck(actions)
         self.watchdog_timeout = watchdog_timeout
         self.clock = clock
         self.last_scan_time: float | None = None
@@ -123,10 +125,11 @@ class DriverNode:
             speed_scale=self.speed_scale,
             steer_max=self.actions.steer_max,
         )
-        action = np.asarray(self.policy.act(obs), dtype=np.float32).reshape(2)
+        # The env's rule (f1exp.envs.inputs): non-finite components replaced, then clipped; the
+        # command and the next observation's prev_action see the same clean action.
+        action = self.check_action(self.policy.act(obs)).action
         steer, speed = self.actions.to_command(action)
-        # The env's rule for the next observation's prev_action (NaN is cleaned there too).
-        self.prev_action = np.clip(np.nan_to_num(action, nan=0.0), -1.0, 1.0)
+        self.prev_action = action
         self.scans += 1
         self.publish(steer, speed, msg.header.stamp)
         # After publishing, off the scan-to-command path: the next step's recurrent update.
