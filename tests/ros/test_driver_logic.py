@@ -112,10 +112,10 @@ def test_commands_are_clamped_and_never_nan(rig, memory_transport):
     policy.action = np.array([np.nan, np.nan], dtype=np.float32)
     t.deliver("/scan", scan_msg(t, np.full(1080, 5.0)))
     assert drives(t)[-1] == pytest.approx((0.0, 0.5))  # straight, slowest allowed target
+    np.testing.assert_array_equal(policy.seen[-1]["prev_action"], [1.0, 1.0])
     # The next observation's prev_action is the clean action, by the env's own rule.
     t.deliver("/scan", scan_msg(t, np.full(1080, 5.0)))
     np.testing.assert_array_equal(policy.seen[-1]["prev_action"], [0.0, -1.0])
-    np.testing.assert_array_equal(policy.seen[-1]["prev_action"], [1.0, 1.0])
 
 
 def test_bad_scans_neither_crash_nor_produce_nan(rig, memory_transport):
