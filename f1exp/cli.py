@@ -50,15 +50,17 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
         except Exception as err:  # noqa: BLE001 - every failure becomes one line, or a traceback
             if os.environ.get(DEBUG):
                 raise
-            remove_if_empty(run_dir)
-            fail(name, one_line(err))
+            code = getattr(err, "exit_code", 2)  # a run stopped on a signal: 128 + signal
+            if code == 2:
+                remove_if_empty(run_dir)
+            fail(name, one_line(err), code)
 
     return run
 
 
-def fail(name: str, message: str) -> None:
+def fail(name: str, message: str, code: int = 2) -> None:
     print(f"{name}: error: {message}  ({DEBUG}=1 for the traceback)", file=sys.stderr)
-    sys.exit(2)
+    sys.exit(code)
 
 
 def one_line(err: BaseException) -> str:
@@ -79,6 +81,7 @@ def remove_if_empty(run_dir: Path) -> None:
 def check_config(cfg: DictConfig, overrides: list[str]) -> None:
     """Before any env or model is built: no value left missing (???), every key=value from
     the command line of the type its default has, the counts of AT_LEAST in range."""
+    _check_optional_groups(overrides)
     missing = sorted(OmegaConf.missing_keys(cfg))
     if missing:
         raise ConfigValueError(
@@ -101,6 +104,24 @@ def check_config(cfg: DictConfig, overrides: list[str]) -> None:
         whole = isinstance(value, int | float) and not isinstance(value, bool)
         if not (whole and float(value).is_integer() and value >= low):
             raise ConfigValueError(f"{key}={value!r}: must be an integer >= {low}")
+
+
+# Groups that are optional in conf/config.yaml: Hydra composes nothing, silently, for an
+# option that does not exist.
+OPTIONAL_GROUPS = ("experiments", "sweeps", "ros")
+
+
+def _check_optional_groups(overrides: list[str]) -> None:
+    from f1exp.config import CONF_DIR, CONFIG_ROOT
+
+    for override in overrides:
+        key, _, value = override.partition("=")
+        key = key.lstrip("+~")
+        if key in OPTIONAL_GROUPS and value not in ("null", ""):
+            folder = (CONF_DIR if key == "ros" else CONFIG_ROOT) / key
+            options = sorted(p.stem for p in folder.glob("*.yaml"))
+            if value not in options:
+                raise ConfigValueError(f"{key}={value}: no such option; choose from {options}")
 
 
 def _defaults_for(overrides: list[str]) -> DictConfig | None:

@@ -63,9 +63,19 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
     return results
 
 
+def _evaluate(cfg: DictConfig, out_dir: Path) -> float:
+    from f1exp.evaluation.record import OBJECTIVES, objective
+
+    if cfg.eval.objective not in OBJECTIVES:
+        raise ValueError(f"eval.objective must be one of {OBJECTIVES}, got {cfg.eval.objective!r}")
+    summary = evaluate(cfg, out_dir)["summary"]
+    return objective(summary, str(cfg.eval.objective), float(cfg.eval.time_limit))
+
+
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
-def _main(cfg: DictConfig) -> None:
-    entry_point("f1exp-eval", evaluate)(cfg)
+def _main(cfg: DictConfig) -> float:
+    """The summary's eval.objective, returned to Hydra (and its sweepers)."""
+    return entry_point("f1exp-eval", _evaluate)(cfg)
 
 
 def main() -> None:

@@ -16,15 +16,16 @@ from f1exp.cli import entry_point, require_run_dir
 from f1exp.config import CONF_DIR, set_search_root
 
 
-def _train(cfg: DictConfig, run_dir: Path) -> dict:
-    from f1exp.training.trainer import train
+def _train(cfg: DictConfig, run_dir: Path) -> float:
+    from f1exp.training.trainer import train_objective
 
-    return train(cfg, run_dir)
+    return train_objective(cfg, run_dir)
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
-def _main(cfg: DictConfig) -> None:
-    entry_point("f1exp-train", _train)(cfg)
+def _main(cfg: DictConfig) -> float:
+    """The final evaluation's trainer.objective, returned to Hydra (and its sweepers)."""
+    return entry_point("f1exp-train", _train)(cfg)
 
 
 def main() -> None:
@@ -33,6 +34,8 @@ def main() -> None:
     resume = [a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("resume=")]
     if resume and not any(a.startswith("hydra.run.dir=") for a in sys.argv):
         sys.argv.append(f"hydra.run.dir={resume[-1]}")
+    if resume:  # the run's own .hydra record stays as it was; each resume records its own
+        sys.argv.append("hydra.output_subdir=.hydra/resumed_${now:%Y-%m-%d_%H-%M-%S}")
     _main()
 
 

@@ -64,3 +64,14 @@ def test_episodes_in_worker_processes_match_the_sequential_ones(tmp_path):
     assert len(runs[2]) == 2
     assert runs[2] == runs[1]
     assert all(ep["steps"] == 75 and not ep["collision"] for ep in runs[1])  # 3 s at 25 Hz
+
+
+def test_evaluation_returns_its_objective_to_hydra(tmp_path):
+    from f1exp.config import compose
+    from f1exp.evaluate import _evaluate
+
+    common = ["agent=ftg", "track=oval", "sim=single_track", "eval.episodes=1", "eval.laps=1"]
+    cfg = compose([*common, "eval.render_png=false", "eval.objective=lap_time"])
+    value = _evaluate(cfg, tmp_path)
+    summary = json.loads((tmp_path / "results.json").read_text())["summary"]
+    assert value == summary["mean_lap_time"] and 10.0 < value < 60.0

@@ -127,49 +127,64 @@ def test_evaluation_records_its_provenance_and_honours_the_device(smoke_run, tmp
         assert done.returncode == 2 and "CUDA" in done.stderr
 
 
+def test_the_best_evaluation_is_kept_and_drives(smoke_run, tmp_path):
+    import torch
+
+    best = torch.load(smoke_run / "best.pt", weights_only=True)
+    assert "replay" not in best and best["evaluation"]["mean_progress"] >= 0
+    evals = [e.value for e in scalars(smoke_run).Scalars("eval/progress")]
+    assert best["evaluation"]["mean_progress"] == pytest.approx(max(evals), rel=1e-6)
+    run([sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke",
+         f"checkpoint={smoke_run / 'best.pt'}", "eval.episodes=1", "eval.render_png=false",
+         f"hydra.run.dir={tmp_path}"])  # fmt: skip
+    assert (tmp_path / "results.json").exists()
+
+
 def test_resume_continues_step_counter_and_curves(smoke_run):
+    record = (smoke_run / ".hydra" / "config.yaml").read_text()
     before = max(e.step for e in scalars(smoke_run).Scalars("perf/env_steps_per_s"))
+    evals_before = [e.step for e in scalars(smoke_run).Scalars("eval/progress")]
     run([sys.executable, "-m", "f1exp.train", f"resume={smoke_run}", "trainer.steps=600"])
     acc = scalars(smoke_run)
     steps = [e.step for e in acc.Scalars("perf/env_steps_per_s")]
     assert max(steps) > before and max(steps) <= 600
     assert len(steps) == len(set(steps))  # no step logged twice: the curve continues
+    # Every point up to and including the checkpoint's step (400) is kept.
+    evals = [e.step for e in acc.Scalars("eval/progress")]
+    assert evals[: len(evals_before)] == evals_before and max(evals) == 600
+    # The run's own record is untouched; the resume records its overrides beside it.
+    assert (smoke_run / ".hydra" / "config.yaml").read_text() == record
+    resumes = list((smoke_run / ".hydra").glob("resumed_*/overrides.yaml"))
+    assert len(resumes) == 1 and "trainer.steps=600" in resumes[0].read_text()
 
 
-def test_sigkilled_run_resumes_from_its_last_checkpoint(tmp_path):
-    run_dir = tmp_path / "killed"
-    proc = subprocess.Popen(
-        train_cmd(run_dir, "trainer.steps=100000", "trainer.checkpoint_every=100"),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+def wait_for_checkpoint(run_dir, proc, timeout=300):
     ckpt = run_dir / "checkpoint.pt"
-    deadline = time.time() + 300
-    while not ckpt.exists() and time.time() < deadline:
-        time.sleep(0.5)
+    deadline = time.time() + timeout
+    while not ckpt.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.2)
     assert ckpt.exists(), "no checkpoint written"
-    time.sleep(1.0)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait(timeout=30)
+    return ckpt
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum):
     import torch
 
-    saved_step = torch.load(ckpt, weights_only=True)["counters"]["step"]
-    run(
-        [
-            sys.executable,
-            "-m",
-            "f1exp.train",
-            f"resume={run_dir}",
-            f"trainer.steps={saved_step + 100}",
-        ]
-    )
-    resumed = torch.load(ckpt, weights_only=True)["counters"]["step"]
-    assert resumed >= saved_step + 100
-
-
-def test_corrupt_checkpoint_gives_a_clear_error(tmp_path):
-    (tmp_path / "checkpoint.pt").write_bytes(b"not a checkpoint")
-    cmd = [sys.executable, "-m", "f1exp.train", f"resume={tmp_path}"]
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    assert done.returncode != 0
-    assert "corrupt" in done.stderr and "checkpoint.pt" in done.stderr
+    run_dir = tmp_path / "stopped"
+    cmd = train_cmd(run_dir, "trainer.steps=100000", "trainer.checkpoint_every=100",
+                    "trainer.eval_every=100")  # fmt: skip
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    ckpt = wait_for_checkpoint(run_dir, proc)
+    time.sleep(2.0)  # past the periodic checkpoint, into updates
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 128 + signum, err[-3000:]
+    lines = [line for line in err.splitlines() if "error:" in line]
+    name = signal.Signals(signum).name
+    assert len(lines) == 1 and f"stopped by {name} at env step" in lines[0], err[-3000:]
+    stopped_at = int(lines[0].split("env step ")[1].split(":")[0])
+    saved = torch.load(ckpt, weights_only=True)["counters"]
+    assert saved["step"] == stopped_at > 100  # the checkpoint of the moment it stopped
+    # The HParams summary with the latest evaluation (add_hparams writes its metrics as scalars)
+    assert "hparam/mean_progress" in scalars(run_dir).Tags()["scalars"]

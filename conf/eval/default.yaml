@@ -11,3 +11,4 @@ num_envs: 1              # > 1: episodes run side by side in this many envs (epi
                          # each env's random stream)
 workers: none            # none: those envs in this process; process: one worker process each
 render_png: true         # top-down trajectory picture per episode
+objective: progress      # what f1exp-eval returns to a sweeper: progress | lap_time (trainer.objective)

@@ -10,7 +10,12 @@ train_after: 2000        # replayed steps needed before the first update
 prefill_steps: 5000      # env steps driven by the prefill policy (`prefill=` group) first
 log_every: 1000
 eval_every: 5000
-checkpoint_every: 10000
+checkpoint_every: 10000  # checkpoint.pt every this many env steps ...
+checkpoint_minutes: 30.0 # ... or wall-clock minutes, whichever comes first (null: steps only)
+# What f1exp-train returns to a sweeper, from the final evaluation: progress (mean laps driven,
+# higher is better) or lap_time (mean lap time in s, eval.time_limit for a run without a lap;
+# lower is better)
+objective: progress
 eval:
   tracks: [train]        # train | <conf/track option> | csv:PATH
   episodes: 1

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from contextlib import contextmanager
@@ -85,8 +86,12 @@ class InfoKeys(gym.Wrapper):
 
 
 def _make(cfg: DictConfig, seed_offset: int, in_worker: bool = False):
-    if in_worker and "torch" in sys.modules:
-        sys.modules["torch"].set_num_threads(1)
+    if in_worker:
+        # Ctrl-C reaches the whole process group: the trainer stops cleanly and closes its
+        # workers itself (f1exp.training.stop), so they must not die of it first.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        if "torch" in sys.modules:
+            sys.modules["torch"].set_num_threads(1)
     env = build_env(cfg)
     env.action_space.seed(int(cfg.seed) + seed_offset)
     return InfoKeys(env, VECTOR_INFO_KEYS)

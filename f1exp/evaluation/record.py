@@ -52,6 +52,28 @@ def episode_record(infos: Sequence[Mapping], reward: float = 0.0) -> EpisodeResu
     )
 
 
+OBJECTIVES = ("progress", "lap_time")
+
+
+def objective(summary: Mapping, kind: str, time_limit: float) -> float:
+    """The figure a sweeper optimises: `progress` (mean laps driven; maximise) or `lap_time`
+    (mean lap time, s, and `time_limit` when no lap was completed; minimise)."""
+    if kind == "progress":
+        return float(summary["mean_progress"])
+    if kind == "lap_time":
+        lap = summary["mean_lap_time"]
+        return float(time_limit) if lap is None else float(lap)
+    raise ValueError(f"objective must be one of {OBJECTIVES}, got {kind!r}")
+
+
+def better(a: Mapping, b: Mapping | None) -> bool:
+    """Whether evaluation summary `a` beats `b`: more progress, then faster laps."""
+    if b is None:
+        return True
+    key = lambda s: (s["mean_progress"], -(s["mean_lap_time"] or float("inf")))  # noqa: E731
+    return key(a) > key(b)
+
+
 def summarize(episodes: Sequence[EpisodeResult]) -> dict:
     """Means over episodes. A collision ends an evaluation episode, so every lap counted in
     `total_laps` was driven without one."""

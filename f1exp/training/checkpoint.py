@@ -34,6 +34,20 @@ def save_run(path: Path, cfg: DictConfig, agent, replay, ratio, counters: Counte
     )
 
 
+def save_best(path: Path, cfg: DictConfig, agent, counters: Counters, evaluation: dict) -> None:
+    """The agent of the best evaluation so far (no replay: a policy to race, not a run to
+    continue), loadable by f1exp-eval and f1exp-drive like checkpoint.pt."""
+    save_checkpoint(
+        path,
+        {
+            "config": OmegaConf.to_container(cfg, resolve=True),
+            "agent": agent.state_dict(),
+            "counters": asdict(counters),
+            "evaluation": {k: v for k, v in evaluation.items() if v is not None},
+        },
+    )
+
+
 def load_run(run_dir: Path) -> dict:
     """The payload of run_dir/checkpoint.pt (errors name the file)."""
     return load_checkpoint(Path(run_dir) / "checkpoint.pt")

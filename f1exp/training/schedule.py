@@ -1,6 +1,8 @@
-"""When the trainer logs, evaluates and checkpoints: every `period` env steps."""
+"""When the trainer logs, evaluates and checkpoints: every `period` env steps, or minutes."""
 
 from __future__ import annotations
+
+import time
 
 
 class Every:
@@ -16,4 +18,19 @@ class Every:
         if self.period <= 0 or step < self.next:
             return False
         self.next += self.period
+        return True
+
+
+class EveryMinutes:
+    """Due once per `minutes` of wall-clock time since the last time it was due; None: never."""
+
+    def __init__(self, minutes: float | None, clock=time.monotonic) -> None:
+        self.seconds = None if minutes is None else 60.0 * float(minutes)
+        self.clock = clock
+        self.last = clock()
+
+    def __call__(self) -> bool:
+        if self.seconds is None or self.clock() - self.last < self.seconds:
+            return False
+        self.last = self.clock()
         return True

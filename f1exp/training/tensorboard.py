@@ -25,7 +25,9 @@ class TensorBoardLogger:
 
         self.writer = SummaryWriter(
             str(Path(run_dir) / dir),
-            purge_step=start_step if start_step > 0 else None,
+            # a resumed run drops what its killed predecessor logged after the checkpoint, and
+            # keeps every point up to and including the checkpoint's step
+            purge_step=start_step + 1 if start_step > 0 else None,
             flush_secs=int(flush_secs),
         )
         self.bar = tqdm(total=total_steps, initial=start_step, unit="step", dynamic_ncols=True)

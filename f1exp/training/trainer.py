@@ -44,10 +44,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     from f1exp.agents.build import make_policy, policy_context
     from f1exp.dreamer import Ratio, Replay, build_agent, param_summary
     from f1exp.envs.vector import make_vector_env
-    from f1exp.training.checkpoint import Counters, load_run, restore_run, save_run
+    from f1exp.evaluation.record import better
+    from f1exp.training.checkpoint import Counters, load_run, restore_run, save_best, save_run
     from f1exp.training.collector import Collector
     from f1exp.training.periodic_eval import PeriodicEvaluator
-    from f1exp.training.schedule import Every
+    from f1exp.training.schedule import Every, EveryMinutes
+    from f1exp.training.stop import RunStopped, StopOnSignal
 
     saved = None
     if cfg.resume is not None:
@@ -93,51 +95,75 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     log_due = Every(int(t.log_every), counters.step)
     eval_due = Every(int(t.eval_every), counters.step)
     checkpoint_due = Every(int(t.checkpoint_every), counters.step)
+    checkpoint_timer = EveryMinutes(t.checkpoint_minutes)
+    best = None  # the best evaluation so far: its agent is best.pt
 
     def checkpoint() -> None:
         save_run(run_dir / "checkpoint.pt", cfg, agent, replay, ratio, counters)
+        checkpoint_timer.last = checkpoint_timer.clock()
+
+    def evaluate(step: int) -> dict:
+        nonlocal best
+        summary = evaluator(step, logger)
+        if better(summary, best):
+            best = summary
+            save_best(run_dir / "best.pt", cfg, agent, counters, summary)
+        return summary
 
     first_lap_step = None
     final = {}
     started = time.time()
-    try:
-        while counters.step < int(t.steps):
-            explore = counters.step >= int(t.prefill_steps)
-            collector.send(use_agent=explore)  # worker envs step during the updates below
-            counters.step += int(t.num_envs)
-            step = counters.step
-            if len(replay) >= int(t.train_after):
-                for _ in range(ratio(step)):
-                    logger.accumulate(agent.train_step(replay.sample(device)))
-                    counters.updates += 1
-            for ep in collector.receive():
-                counters.episodes += 1
-                logger.scalar("episode/return", ep.reward, step)
-                logger.scalar("episode/length", ep.steps, step)
-                logger.scalar("episode/progress", ep.progress, step)
-                for lap_time in ep.lap_times:
-                    logger.scalar("episode/lap_time", lap_time, step)
-                logger.progress(step, progress=f"{ep.progress:.2f}")
+    with StopOnSignal() as stop:  # SIGINT / SIGTERM: finish the step, checkpoint, stop
+        try:
+            while counters.step < int(t.steps) and not stop:
+                explore = counters.step >= int(t.prefill_steps)
+                collector.send(use_agent=explore)  # worker envs step during the updates below
+                counters.step += int(t.num_envs)
+                step = counters.step
+                if len(replay) >= int(t.train_after):
+                    for _ in range(ratio(step)):
+                        logger.accumulate(agent.train_step(replay.sample(device)))
+                        counters.updates += 1
+                for ep in collector.receive():
+                    counters.episodes += 1
+                    logger.scalar("episode/return", ep.reward, step)
+                    logger.scalar("episode/length", ep.steps, step)
+                    logger.scalar("episode/progress", ep.progress, step)
+                    for lap_time in ep.lap_times:
+                        logger.scalar("episode/lap_time", lap_time, step)
+                    logger.progress(step, progress=f"{ep.progress:.2f}")
 
-            if log_due(step):
-                logger.write_means(step)
-                logger.rates(step, counters.updates)
-                logger.progress(step)
-            if eval_due(step):
-                final = evaluator(step, logger)
-                if first_lap_step is None and final["total_laps"] > 0:
-                    first_lap_step = step
-                    minutes = (time.time() - started) / 60
-                    log.info("first collision-free eval lap at step %d (%.1f min)", step, minutes)
-                    logger.scalar("eval/first_lap_minutes", minutes, step)
-            if checkpoint_due(step):
+                if log_due(step):
+                    logger.write_means(step)
+                    logger.rates(step, counters.updates)
+                    logger.progress(step)
+                if eval_due(step):
+                    final = evaluate(step)
+                    if first_lap_step is None and final["total_laps"] > 0:
+                        first_lap_step = step
+                        minutes = (time.time() - started) / 60
+                        log.info(
+                            "first collision-free eval lap at step %d (%.1f min)", step, minutes
+                        )
+                        logger.scalar("eval/first_lap_minutes", minutes, step)
+                if checkpoint_due(step) | checkpoint_timer():
+                    checkpoint()
+            if stop:  # the step under way is done: keep everything up to it
                 checkpoint()
-        final = evaluator(counters.step, logger)
-        checkpoint()
-        logger.hparams(hyperparameters(cfg), {k: v for k, v in final.items() if v is not None})
-    finally:
-        logger.close()
-        envs.close()
+                logger.hparams(
+                    hyperparameters(cfg), {k: v for k, v in final.items() if v is not None}
+                )
+                raise RunStopped(
+                    f"stopped by {stop.name} at env step {counters.step}: checkpoint written; "
+                    f"continue with resume={run_dir}",
+                    stop.signum,
+                )
+            final = evaluate(counters.step)
+            checkpoint()
+            logger.hparams(hyperparameters(cfg), {k: v for k, v in final.items() if v is not None})
+        finally:
+            logger.close()
+            envs.close()
     log.info(
         "done: %d env steps, %d updates, %d episodes -> %s",
         counters.step,
@@ -151,6 +177,18 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         "first_lap_step": first_lap_step,
         **final,
     }
+
+
+def train_objective(cfg: DictConfig, run_dir: Path) -> float:
+    """train(), reduced to the figure trainer.objective names (for Hydra's sweepers)."""
+    from f1exp.evaluation.record import OBJECTIVES, objective
+
+    if cfg.trainer.objective not in OBJECTIVES:  # known now, not after hours of training
+        raise ValueError(
+            f"trainer.objective must be one of {OBJECTIVES}, got {cfg.trainer.objective!r}"
+        )
+    result = train(cfg, run_dir)
+    return objective(result, str(cfg.trainer.objective), float(cfg.eval.time_limit))
 
 
 def resumed_config(cfg: DictConfig, saved_cfg: DictConfig) -> DictConfig:

@@ -16,3 +16,17 @@ def test_a_resumed_run_keeps_counting_from_where_it_resumed():
 def test_zero_period_is_never_due():
     due = Every(0)
     assert not any(due(s) for s in range(0, 100))
+
+
+def test_minutes_are_counted_from_the_last_time_due():
+    from f1exp.training.schedule import EveryMinutes
+
+    now = [0.0]
+    due = EveryMinutes(2.0, clock=lambda: now[0])
+    now[0] = 119.0
+    assert not due()
+    now[0] = 120.0
+    assert due() and not due()
+    now[0] = 239.0
+    assert not due()
+    assert not any(EveryMinutes(None)() for _ in range(3))
