@@ -50,10 +50,12 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
         except Exception as err:  # noqa: BLE001 - every failure becomes one line, or a traceback
             if os.environ.get(DEBUG):
                 raise
-            code = getattr(err, "exit_code", 2)  # a run stopped on a signal: 128 + signal
-            if code == 2:
-                remove_if_empty(run_dir)
-            fail(name, one_line(err), code)
+            code = getattr(err, "exit_code", None)  # a run stopped on a signal: 128 + signal
+            if code is not None:  # not a mistake: say what happened and how to go on
+                print(f"{name}: {err}", file=sys.stderr)
+                sys.exit(code)
+            remove_if_empty(run_dir)
+            fail(name, one_line(err))
 
     return run
 

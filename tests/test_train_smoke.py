@@ -180,9 +180,10 @@ def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum):
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 128 + signum, err[-3000:]
-    lines = [line for line in err.splitlines() if "error:" in line]
     name = signal.Signals(signum).name
-    assert len(lines) == 1 and f"stopped by {name} at env step" in lines[0], err[-3000:]
+    lines = [line for line in err.splitlines() if "stopped by" in line]
+    assert len(lines) == 1 and f"f1exp-train: stopped by {name} at env step" in lines[0], err
+    assert "error" not in lines[0] and "Traceback" not in err
     stopped_at = int(lines[0].split("env step ")[1].split(":")[0])
     saved = torch.load(ckpt, weights_only=True)["counters"]
     assert saved["step"] == stopped_at > 100  # the checkpoint of the moment it stopped
