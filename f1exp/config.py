@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 # In a checkout conf/, experiments/ and sweeps/ sit beside the package; an installed wheel
@@ -17,6 +18,21 @@ CONFIG_ROOT = (
     else Path(__file__).parent / "_config"
 )
 CONF_DIR = CONFIG_ROOT / "conf"
+
+
+def cores() -> int:
+    """The CPU cores this process may use."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+# ${f1exp_cores:} in the config (conf/hydra/launcher/joblib.yaml)
+OmegaConf.register_new_resolver("f1exp_cores", cores, replace=True)
+# conf/hydra/launcher/joblib.yaml replaces the plugin's defaults under the plugin's own name (so
+# `hydra/launcher=joblib` is ours); Hydra checks it against the plugin's schema, which is what
+# we want, and warns that this matching by name is deprecated: in every process that composes.
+warnings.filterwarnings(
+    "ignore", message=r"\s*'hydra/launcher/joblib' is validated against ConfigStore schema"
+)
 
 
 def set_search_root() -> None:

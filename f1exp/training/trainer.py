@@ -6,7 +6,6 @@ updates as the train ratio says, log, evaluate, checkpoint. `resume=RUN_DIR` con
 from __future__ import annotations
 
 import logging
-import os
 import random
 import time
 from pathlib import Path
@@ -15,6 +14,8 @@ import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
+
+from f1exp.config import cores
 
 log = logging.getLogger(__name__)
 
@@ -27,14 +28,26 @@ def configure_torch(cfg: DictConfig):
 
     threads = cfg.trainer.torch_threads
     if threads == "auto":
-        threads = len(os.sched_getaffinity(0))
+        threads = cores() // parallel_jobs()  # jobs side by side share the cores
         if cfg.trainer.workers == "process":  # the workers step while torch updates
             threads = torch_threads_beside_workers(threads, int(cfg.trainer.num_envs))
-    torch.set_num_threads(int(threads))
+    torch.set_num_threads(max(1, int(threads)))
+    log.info("torch threads: %d", torch.get_num_threads())
     device = cfg.device
     if device == "auto":
         device = "cuda" if torch.cuda.is_available() else "cpu"
     return torch.device(device)
+
+
+def parallel_jobs() -> int:
+    """How many jobs of this sweep run at once on this machine (hydra/launcher=joblib)."""
+    if not HydraConfig.initialized():
+        return 1
+    launcher = HydraConfig.get().launcher
+    if not str(launcher.get("_target_", "")).endswith("JoblibLauncher"):
+        return 1
+    n = int(launcher.n_jobs)
+    return cores() if n < 1 else min(n, cores())
 
 
 def train(cfg: DictConfig, run_dir: Path) -> dict:

@@ -1,0 +1,16 @@
+# hydra/launcher=joblib: a sweep's jobs in parallel on this machine (Hydra's joblib plugin, in
+# loky worker processes). One job per core by default, and each job's trainer.torch_threads=auto
+# takes cores // n_jobs threads, so n_jobs x threads never exceeds the cores (the plugin's own
+# default, n_jobs=-1 with every job taking every core, would make them fight). Override either.
+_target_: hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher
+n_jobs: ${f1exp_cores:}   # the cores this process may use
+backend: null
+prefer: processes
+require: null
+verbose: 0
+timeout: null
+pre_dispatch: 2*n_jobs
+batch_size: auto
+temp_folder: null
+max_nbytes: null
+mmap_mode: r
