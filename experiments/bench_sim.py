@@ -9,17 +9,17 @@ Backends come from conf/sim/<name>.yaml, the car from conf/vehicle/f1tenth.yaml,
 from conf/env/default.yaml (1080 beams, noise off: the backends return exact ranges). Each run
 drives a pure-pursuit controller along the centerline (computed outside the timed calls) and
 counts reset + step + scan per control step; a crash resets at the start, inside the timing.
-Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also
-times f1exp.make_env's full RaceEnv on the oval with smoothed random actions; with `--workers`
-N > 1, N such envs step together in N worker processes (f1exp.vector, as trainer.workers=process),
-timed per wall second for all envs together. The env runs are repeated `--repeats` times, the
-backends interleaved, and the table gives medians, each backend's ratio to the first one named,
-and to f1tenth_gym at the same control rate (REFERENCE.md: 3,500 physics steps/s with a scan at
-every physics step on the 2-core machine, so at a control period T it makes T / 0.01 steps, and
-scans, per control step). `--control-dt` sets sim.control_dt for every backend. A backend
-`single_track:mujoco` is sim=single_track with sim.lidar_caster=mujoco. Rates are given per CPU
-second of this process (steps/s per core: what one core delivers, unaffected by other processes
-waiting for the same cores) and per wall-clock second; the load average is printed.
+Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also times
+f1exp.make_env's full RaceEnv on the oval with smoothed random actions; with `--workers` N > 1, N
+such envs step together in N worker processes (f1exp.envs.vector, as trainer.workers=process), timed
+per wall second for all envs together. The env runs are repeated `--repeats` times, the backends
+interleaved, and the table gives medians, each backend's ratio to the first one named, and to
+f1tenth_gym at the same control rate (REFERENCE.md: 3,500 physics steps/s with a scan at every
+physics step on the 2-core machine, so at a control period T it makes T / 0.01 steps, and scans, per
+control step). `--control-dt` sets sim.control_dt for every backend. A backend `single_track:mujoco`
+is sim=single_track with sim.lidar_caster=mujoco. Rates are given per CPU second of this process
+(steps/s per core: what one core delivers, unaffected by other processes waiting for the same cores)
+and per wall-clock second; the load average is printed.
 Not a test.
 """
 

@@ -3,7 +3,7 @@
 Threads: the machine's cores are shared on purpose between the trainer and the env workers.
 Every worker process starts with OMP/MKL/OpenBLAS/NumExpr pinned to 1 thread (the variables are
 set in the environment the workers are spawned with, so they hold before numpy or torch load)
-and calls torch.set_num_threads(1) if torch is loaded. The trainer's rule (f1exp.train):
+and calls torch.set_num_threads(1) if torch is loaded. The trainer's rule (f1exp.training.trainer):
 
 - collection and updates take turns (step, wait, then update): torch may use every core;
 - workers step while the trainer updates (step_async before, step_wait after an update):

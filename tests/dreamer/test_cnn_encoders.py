@@ -157,8 +157,8 @@ def test_config_errors_name_the_key(space, helpers):
 
 
 def test_a_checkpointed_config_rebuilds_the_same_image_encoder_agent(space, helpers):
-    """A checkpoint stores the resolved config (f1exp/train.py): without the env and model nodes'
-    interpolations, the agent it rebuilds must load the weights and act identically."""
+    """A checkpoint stores the resolved config (training/checkpoint.py): without the env and
+    model nodes' interpolations, the agent it rebuilds must load the weights and act alike."""
     torch.manual_seed(0)
     cfg = root_cfg(helpers, "cnn_bev", decoder="image", image_loss="bce")
     agent = build_agent(cfg, space, helpers.act_space)
