@@ -30,6 +30,7 @@ def run(examples, strategy, check):
         max_examples=examples,
         deadline=None,
         database=None,
+        derandomize=True,  # the same cases on every run: CI cannot pass by luck
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
     )(given(strategy)(check))()
 
@@ -50,7 +51,15 @@ CSV_TEXT = st.one_of(
         st.tuples(SMALL, SMALL, st.floats(0.01, 3.0), st.floats(0.01, 3.0)), min_size=0, max_size=40
     ).map(lambda rows: "\n".join(",".join(repr(v) for v in r) for r in rows)),
     st.binary(max_size=400).map(lambda b: b.decode("latin-1")),
-    # Noisy circles of any size: mostly valid tracks, and the loader's path past the checks.
+    # Noisy circles: of a track's size (mostly valid: the loader's path past its checks), and of
+    # any size (degenerate or far too long).
+    st.tuples(
+        st.floats(3.0, 60.0),
+        st.integers(10, 60),
+        st.floats(0.0, 0.05),
+        st.floats(0.3, 1.5),
+        st.integers(0, 2**32 - 1),
+    ).map(lambda c: circle_csv(*c)),
     st.tuples(
         st.floats(1e-3, 1e9),
         st.integers(3, 60),

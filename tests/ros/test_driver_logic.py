@@ -199,7 +199,8 @@ def test_any_laserscan_gives_a_finite_command_or_none(rig, memory_transport, exa
 
     health = [HealthCheck.too_slow, HealthCheck.function_scoped_fixture]
 
-    @settings(max_examples=examples, deadline=None, database=None, suppress_health_check=health)
+    @settings(max_examples=examples, deadline=None, database=None, derandomize=True,
+              suppress_health_check=health)  # fmt: skip
     @given(SCANS)
     def check(case):
         n, angle_min, increment, values = case
