@@ -56,7 +56,5 @@ def compose(overrides: Sequence[str] = ()) -> DictConfig:
 def group_option(group: str, option: str, *overrides: str) -> DictConfig:
     """The node of one option of a config group (`group_option("track", "oval")`), composed as
     the entry points compose it (its defaults list applied, interpolations resolved), editable."""
-    from omegaconf import OmegaConf
-
     node = compose([f"{group}={option}", *overrides])[group]
     return OmegaConf.create(OmegaConf.to_container(node, resolve=True))

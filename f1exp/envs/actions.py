@@ -27,19 +27,43 @@ class ActionScaler:
                 f"need env.action.v_min < env.action.v_max, got {self.v_min}, {self.v_max}"
             )
 
-    def to_command(self, action: np.ndarray) -> tuple[float, float]:
-        """Normalised action -> (steering angle rad, target speed m/s), clipped to the limits.
+    def clean(self, action) -> tuple[float, float, int]:
+        """(a0, a1, replaced): the action as plain floats in [-1, 1], every component finite.
 
-        A non-finite component is never passed on: NaN steering reads as straight ahead and NaN
-        speed as the allowed speed closest to standstill."""
-        a0, a1 = np.asarray(action, dtype=np.float64).reshape(2).tolist()
-        # plain floats: this runs every control step, and numpy's scalar clip costs 10x more
-        steer_a = min(1.0, max(-1.0, a0)) if math.isfinite(a0) else 0.0
-        if math.isfinite(a1):
-            speed = self.v_min + 0.5 * (min(1.0, max(-1.0, a1)) + 1.0) * (self.v_max - self.v_min)
-        else:
-            speed = min(self.v_max, max(self.v_min, 0.0))
-        return steer_a * self.steer_max, speed
+        The one rule for actions from outside (env.step, the ROS node): a shape other than (2,)
+        is a ValueError; a non-finite component is replaced (and counted), steering by 0
+        (straight ahead) and speed by the allowed speed closest to standstill; then both are
+        clipped. Computed in float64, so a finite value beyond float32's range is clipped."""
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):  # ragged or not numbers
+            raise ValueError(
+                f"action must have shape (2,) = (steering, speed) in [-1, 1], got {action!r}"
+            ) from None
+        if a.shape != (2,):
+            raise ValueError(
+                f"action must have shape (2,) = (steering, speed) in [-1, 1], got shape {a.shape}"
+            )
+        a0, a1 = a.tolist()  # plain floats: this runs every control step
+        replaced = 0
+        if not math.isfinite(a0):
+            a0, replaced = 0.0, 1
+        if not math.isfinite(a1):
+            slowest = min(self.v_max, max(self.v_min, 0.0))
+            a1, replaced = (
+                2.0 * (slowest - self.v_min) / (self.v_max - self.v_min) - 1.0,
+                replaced + 1,
+            )
+        return min(1.0, max(-1.0, a0)), min(1.0, max(-1.0, a1)), replaced
+
+    def command(self, a0: float, a1: float) -> tuple[float, float]:
+        """A clean action (see `clean`) -> (steering angle rad, target speed m/s)."""
+        return a0 * self.steer_max, self.v_min + 0.5 * (a1 + 1.0) * (self.v_max - self.v_min)
+
+    def to_command(self, action) -> tuple[float, float]:
+        """Any action -> (steering angle rad, target speed m/s), by `clean` then `command`."""
+        a0, a1, _ = self.clean(action)
+        return self.command(a0, a1)
 
     def to_action(self, steer: float, speed: float) -> np.ndarray:
         """(steering angle, target speed) -> normalised action, clipped to [-1, 1]."""

@@ -11,7 +11,7 @@ import gymnasium as gym
 import numpy as np
 
 from f1exp.envs.actions import ActionScaler
-from f1exp.envs.inputs import ActionCheck, check_on_road, check_reset_options
+from f1exp.envs.inputs import check_on_road, check_reset_options
 from f1exp.envs.laps import LapCounter
 from f1exp.envs.rewards import Reward, StepContext
 from f1exp.sensors.lidar import LidarSensor
@@ -116,7 +116,6 @@ class RaceEnv(gym.Env):
         self.speed_scale = speed_scale
         self.observation_space = observation_space(lidar.beams, downsample)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-        self.check_action = ActionCheck(actions)
         self.nonfinite_actions = 0
         self._use_track(track)
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.sim.control_dt)}
@@ -157,10 +156,10 @@ class RaceEnv(gym.Env):
         return self._observe(state, scan), self._info(state, scan, collision=False)
 
     def step(self, action):
-        clean = self.check_action(action)
-        action = clean.action
-        self.nonfinite_actions += clean.replaced
-        steer, speed = self.actions.to_command(action)
+        a0, a1, replaced = self.actions.clean(action)
+        self.nonfinite_actions += replaced
+        action = np.array([a0, a1], dtype=np.float32)
+        steer, speed = self.actions.command(a0, a1)
         state = self.sim.step(steer, speed)
         self.t += self.sim.control_dt
         self.steps += 1

@@ -21,7 +21,6 @@ import numpy as np
 
 from f1exp.agents.policy import Policy
 from f1exp.envs.actions import ActionScaler
-from f1exp.envs.inputs import ActionCheck
 from f1exp.ros.convert import time_msg
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.ros.settings import RosSettings
@@ -82,7 +81,6 @@ class DriverNode:
         self.speed_scale = speed_scale
         self.limits = limits
         self.matcher = matcher
-        self.check_action = ActionCheck(actions)
         self.watchdog_timeout = watchdog_timeout
         self.clock = clock
         self.last_scan_time: float | None = None
@@ -125,11 +123,11 @@ class DriverNode:
             speed_scale=self.speed_scale,
             steer_max=self.actions.steer_max,
         )
-        # The env's rule (f1exp.envs.inputs): non-finite components replaced, then clipped; the
+        # The env's rule (ActionScaler.clean): non-finite components replaced, then clipped; the
         # command and the next observation's prev_action see the same clean action.
-        action = self.check_action(self.policy.act(obs)).action
-        steer, speed = self.actions.to_command(action)
-        self.prev_action = action
+        a0, a1, _ = self.actions.clean(self.policy.act(obs))
+        steer, speed = self.actions.command(a0, a1)
+        self.prev_action = np.array([a0, a1], dtype=np.float32)
         self.scans += 1
         self.publish(steer, speed, msg.header.stamp)
         # After publishing, off the scan-to-command path: the next step's recurrent update.

@@ -35,6 +35,7 @@ def layer(module, x, eps):
 
 
 def twohot_probs(target: float, bins: np.ndarray) -> np.ndarray:
+    """The twohot vector by hand: weights on the two bins around the target, linear in it."""
     probs = np.zeros(len(bins))
     t = min(max(float(target), bins[0]), bins[-1])
     k = min(int(np.searchsorted(bins, t, side="right")) - 1, len(bins) - 2)
@@ -55,6 +56,21 @@ def twohot_ce(logits: np.ndarray, targets: np.ndarray, bins: np.ndarray) -> np.n
 def symexp_bins(bins: int, limit: float) -> np.ndarray:
     grid = np.linspace(-limit, limit, bins)
     return np.sign(grid) * np.expm1(np.abs(grid))
+
+
+def test_twohot_loss_of_several_targets_against_a_numpy_cross_entropy():
+    th = TwoHot(255, 20.0)
+    bins = symexp_bins(255, 20.0)
+    logits = torch.randn(6, 255, dtype=torch.float64)
+    a = torch.tensor([0.3, -2.0, 40.0, 0.0, 1e9, -7.5])
+    b = torch.tensor([5.0, 0.01, -40.0, 3.0, 2.0, -1e9])
+    lp = torch.log_softmax(logits, -1).numpy()
+    expected = [
+        -(twohot_probs(a[i], bins) @ lp[i]) - 0.5 * (twohot_probs(b[i], bins) @ lp[i])
+        for i in range(6)
+    ]
+    both = th.loss(logits.float(), a, b, scales=(1.0, 0.5))
+    np.testing.assert_allclose(both.numpy(), expected, rtol=1e-5)
 
 
 def agent_for(space, helpers, **overrides):

@@ -1,6 +1,5 @@
 import math
 
-import numpy as np
 import pytest
 import torch
 
@@ -75,29 +74,3 @@ def test_twohot_loss_gradient_matches_softmax_minus_target():
     th.loss(logits, target).sum().backward()
     expected = torch.softmax(logits.detach(), -1) - twohot_vector(th, target)
     assert torch.allclose(logits.grad, expected, atol=1e-6)
-
-
-def numpy_twohot(target: float, bins: np.ndarray) -> np.ndarray:
-    """The twohot vector by hand: weights on the two bins around the target, linear in it."""
-    probs = np.zeros(len(bins))
-    t = min(max(float(target), bins[0]), bins[-1])
-    k = min(int(np.searchsorted(bins, t, side="right")) - 1, len(bins) - 2)
-    w = (bins[k + 1] - t) / (bins[k + 1] - bins[k])
-    probs[k], probs[k + 1] = w, 1.0 - w
-    return probs
-
-
-def test_twohot_loss_of_several_targets_against_a_numpy_cross_entropy():
-    th = TwoHot(255, 20.0)
-    grid = np.linspace(-20.0, 20.0, 255)
-    bins = np.sign(grid) * np.expm1(np.abs(grid))  # symexp
-    logits = torch.randn(6, 255, dtype=torch.float64)
-    a = torch.tensor([0.3, -2.0, 40.0, 0.0, 1e9, -7.5])
-    b = torch.tensor([5.0, 0.01, -40.0, 3.0, 2.0, -1e9])
-    lp = torch.log_softmax(logits, -1).numpy()
-    expected = [
-        -(numpy_twohot(a[i], bins) @ lp[i]) - 0.5 * (numpy_twohot(b[i], bins) @ lp[i])
-        for i in range(6)
-    ]
-    both = th.loss(logits.float(), a, b, scales=(1.0, 0.5))
-    np.testing.assert_allclose(both.numpy(), expected, rtol=1e-5)
