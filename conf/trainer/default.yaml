@@ -4,7 +4,8 @@ num_envs: 4
 start_mode: random       # env.start.mode of the training envs (evaluation starts as eval.start says)
 workers: none            # none: envs in this process; process: one worker process per env
 worker_timeout: 60.0     # s a worker may take for one step or reset before it counts as hung
-torch_threads: auto      # auto = every core this process may use
+torch_threads: auto      # auto = the cores this process may use, divided among the sweep's jobs
+                         # side by side (hydra/launcher=joblib) and less one per env worker
 train_ratio: 48          # replayed steps per env step (updates per env step = ratio / (B x T))
 train_after: 2000        # replayed steps needed before the first update
 prefill_steps: 5000      # env steps driven by the prefill policy (`prefill=` group) first
