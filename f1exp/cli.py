@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import socket
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -38,26 +39,72 @@ class ConfigValueError(ValueError):
 
 
 def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
-    """The function @hydra.main wraps: check the config, run `job(cfg, run_dir)`, report."""
+    """The function @hydra.main wraps: check the config, run `job(cfg, run_dir)` (an Outcome),
+    keep the run's record (run.json), return the objective to Hydra.
+
+    A single run that fails exits with one line (status 2). A job of a multirun raises
+    instead, so Hydra marks it failed and its launcher goes on with the others; its folder and
+    record stay for the sweep report."""
 
     def run(cfg: DictConfig) -> Any:
         from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
 
-        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        from f1exp import run_record
+
+        hydra = HydraConfig.get()
+        run_dir = Path(hydra.runtime.output_dir)
+        multirun = hydra.mode == RunMode.MULTIRUN
         try:
-            check_config(cfg, HydraConfig.get().overrides.task)
-            return job(cfg, run_dir)
+            check_config(cfg, hydra.overrides.task)
+            run_record.start(
+                run_dir, name, list(hydra.overrides.task), _choices(hydra), _job(hydra)
+            )
+            outcome = job(cfg, run_dir)
         except Exception as err:  # noqa: BLE001 - every failure becomes one line, or a traceback
-            if os.environ.get(DEBUG):
-                raise
             code = getattr(err, "exit_code", None)  # a run stopped on a signal: 128 + signal
             if code is not None:  # not a mistake: say what happened and how to go on
+                run_record.finish(run_dir, "stopped", error=str(err))
                 print(f"{name}: {err}", file=sys.stderr)
+                handover = getattr(err, "handover", None)
+                if handover is not None:  # the cluster's own handler (submitit: requeue)
+                    handover()
                 sys.exit(code)
+            if (run_dir / run_record.FILE).exists():
+                run_record.finish(run_dir, "failed", error=one_line(err))
+            if os.environ.get(DEBUG):
+                raise
+            if multirun:
+                print(f"{name}: job {hydra.job.num} failed: {one_line(err)}", file=sys.stderr)
+                raise JobFailed(f"{run_dir}: {one_line(err)}") from None
             remove_if_empty(run_dir)
             fail(name, one_line(err))
+        run_record.finish(
+            run_dir, "completed", objective=outcome.objective, details=outcome.details
+        )
+        return outcome.objective
 
     return run
+
+
+class JobFailed(RuntimeError):
+    """One job of a sweep failed (its one-line reason is in its run.json and its log)."""
+
+
+def _choices(hydra) -> dict:
+    return {k: v for k, v in hydra.runtime.choices.items() if not k.startswith("hydra/")}
+
+
+def _job(hydra) -> dict:
+    launcher = str(hydra.launcher.get("_target_", "")).rsplit(".", 1)[-1]
+    num = hydra.job.get("num")
+    return {
+        "num": num,
+        "id": str(hydra.job.get("id")),
+        "launcher": launcher or "BasicLauncher",
+        "host": socket.gethostname(),
+        "pid": os.getpid(),
+    }
 
 
 def fail(name: str, message: str, code: int = 2) -> None:
@@ -75,7 +122,8 @@ def remove_if_empty(run_dir: Path) -> None:
     """Delete a run folder that holds only what Hydra wrote on starting (.hydra, the log)."""
     if not run_dir.is_dir():
         return
-    produced = [p for p in run_dir.iterdir() if p.name != ".hydra" and p.suffix != ".log"]
+    started = (".hydra", "run.json")
+    produced = [p for p in run_dir.iterdir() if p.name not in started and p.suffix != ".log"]
     if not produced:
         shutil.rmtree(run_dir, ignore_errors=True)
 

@@ -25,13 +25,23 @@ def cores() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
 
 
+# How many jobs of a sweep share this machine's cores, where the launcher knows it and the job's
+# config does not (hydra/launcher=submitit_local runs all of a sweep's jobs at once).
+PARALLEL_JOBS = "F1EXP_PARALLEL_JOBS"
+
+
+# hydra/launcher=ray from `uv run`: Ray would have uv build a fresh environment for its workers
+# (a download, minutes); they run in this one.
+os.environ.setdefault("RAY_ENABLE_UV_RUN_RUNTIME_ENV", "0")
+
+
 # ${f1exp_cores:} in the config (conf/hydra/launcher/joblib.yaml)
 OmegaConf.register_new_resolver("f1exp_cores", cores, replace=True)
 # conf/hydra/launcher/joblib.yaml replaces the plugin's defaults under the plugin's own name (so
 # `hydra/launcher=joblib` is ours); Hydra checks it against the plugin's schema, which is what
 # we want, and warns that this matching by name is deprecated: in every process that composes.
 warnings.filterwarnings(
-    "ignore", message=r"\s*'hydra/launcher/joblib' is validated against ConfigStore schema"
+    "ignore", message=r"\s*'hydra/(launcher|sweeper)/\w+' is validated against ConfigStore schema"
 )
 
 

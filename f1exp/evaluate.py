@@ -17,6 +17,8 @@ from omegaconf import DictConfig
 
 from f1exp.cli import entry_point
 from f1exp.config import CONF_DIR, set_search_root
+from f1exp.run_record import Outcome
+from f1exp.sweep.callbacks import write_pending
 
 log = logging.getLogger(__name__)
 
@@ -63,13 +65,14 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
     return results
 
 
-def _evaluate(cfg: DictConfig, out_dir: Path) -> float:
+def _evaluate(cfg: DictConfig, out_dir: Path) -> Outcome:
     from f1exp.evaluation.record import OBJECTIVES, objective
 
     if cfg.eval.objective not in OBJECTIVES:
         raise ValueError(f"eval.objective must be one of {OBJECTIVES}, got {cfg.eval.objective!r}")
     summary = evaluate(cfg, out_dir)["summary"]
-    return objective(summary, str(cfg.eval.objective), float(cfg.eval.time_limit))
+    value = objective(summary, str(cfg.eval.objective), float(cfg.eval.time_limit))
+    return Outcome(value, {"objective_name": str(cfg.eval.objective), **summary})
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
@@ -80,7 +83,10 @@ def _main(cfg: DictConfig) -> float:
 
 def main() -> None:
     set_search_root()
-    _main()
+    try:
+        _main()
+    finally:  # a sweep with a failed job ends before Hydra's on_multirun_end: report it here
+        write_pending()
 
 
 if __name__ == "__main__":

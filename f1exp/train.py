@@ -14,9 +14,10 @@ from omegaconf import DictConfig
 
 from f1exp.cli import entry_point, require_run_dir
 from f1exp.config import CONF_DIR, set_search_root
+from f1exp.sweep.callbacks import write_pending
 
 
-def _train(cfg: DictConfig, run_dir: Path) -> float:
+def _train(cfg: DictConfig, run_dir: Path):
     from f1exp.training.trainer import train_objective
 
     return train_objective(cfg, run_dir)
@@ -36,7 +37,10 @@ def main() -> None:
         sys.argv.append(f"hydra.run.dir={resume[-1]}")
     if resume:  # the run's own .hydra record stays as it was; each resume records its own
         sys.argv.append("hydra.output_subdir=.hydra/resumed_${now:%Y-%m-%d_%H-%M-%S}")
-    _main()
+    try:
+        _main()
+    finally:  # a sweep with a failed job ends before Hydra's on_multirun_end: report it here
+        write_pending()
 
 
 if __name__ == "__main__":

@@ -72,6 +72,7 @@ def test_evaluation_returns_its_objective_to_hydra(tmp_path):
 
     common = ["agent=ftg", "track=oval", "sim=single_track", "eval.episodes=1", "eval.laps=1"]
     cfg = compose([*common, "eval.render_png=false", "eval.objective=lap_time"])
-    value = _evaluate(cfg, tmp_path)
+    outcome = _evaluate(cfg, tmp_path)
     summary = json.loads((tmp_path / "results.json").read_text())["summary"]
-    assert value == summary["mean_lap_time"] and 10.0 < value < 60.0
+    assert outcome.objective == summary["mean_lap_time"] and 10.0 < outcome.objective < 60.0
+    assert outcome.details["objective_name"] == "lap_time"

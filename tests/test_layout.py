@@ -8,7 +8,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "f1exp"
 # their beams; the evaluation below the training that evaluates periodically; ros (deployment
 # and sim=ros) and the entry points on top.
 FLOORS = [
-    ["config", "cli"],
+    ["config", "cli", "run_record"],
     ["tracks"],
     ["sensors"],
     ["sim"],
@@ -17,7 +17,8 @@ FLOORS = [
     ["evaluation"],
     ["training"],
     ["ros"],
-    ["train", "evaluate", "__init__"],
+    ["sweep"],
+    ["train", "evaluate", "report", "__init__"],
 ]
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
 

@@ -9,3 +9,10 @@ job:
   config:
     override_dirname:
       exclude_keys: [sweeps, experiments, resume]
+# At the end of every sweep: report.md, runs.csv, curves.png in its folder (f1exp/sweep/report.py)
+callbacks:
+  sweep_report:
+    _target_: f1exp.sweep.callbacks.SweepReport
+    confidence: 0.95   # of the bootstrap interval over a group's runs
+    resamples: 10000
+    seed: 0

@@ -13,6 +13,10 @@ log_every: 1000
 eval_every: 5000
 checkpoint_every: 10000  # checkpoint.pt every this many env steps ...
 checkpoint_minutes: 30.0 # ... or wall-clock minutes, whichever comes first (null: steps only)
+# Signals that stop the run cleanly (finish the update, checkpoint, exit 128 + signal): Ctrl-C,
+# what SLURM / docker stop send, and what submitit has SLURM send before a time-out (the
+# job is then requeued and resumes: hydra/launcher=submitit_slurm)
+stop_signals: [SIGINT, SIGTERM, SIGUSR2]
 # What f1exp-train returns to a sweeper, from the final evaluation: progress (mean laps driven,
 # higher is better) or lap_time (mean lap time in s, eval.time_limit for a run without a lap;
 # lower is better)

@@ -17,6 +17,7 @@ class Counters:
     step: int = 0  # env steps over all envs
     updates: int = 0
     episodes: int = 0
+    seconds: float = 0.0  # wall-clock time spent training, over every session of the run
 
 
 def save_run(path: Path, cfg: DictConfig, agent, replay, ratio, counters: Counters) -> None:
@@ -63,4 +64,7 @@ def restore_run(payload: dict, agent, replay, ratio) -> Counters:
     ratio.load_state_dict(saved["ratio"])
     random.setstate(payload["rng"]["python"])
     torch.set_rng_state(payload["rng"]["torch"])
-    return Counters(**{k: saved[k] for k in ("step", "updates", "episodes")})
+    return Counters(
+        **{k: saved[k] for k in ("step", "updates", "episodes")},
+        seconds=float(saved.get("seconds", 0.0)),  # older checkpoints did not count it
+    )

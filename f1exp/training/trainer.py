@@ -6,6 +6,7 @@ updates as the train ratio says, log, evaluate, checkpoint. `resume=RUN_DIR` con
 from __future__ import annotations
 
 import logging
+import os
 import random
 import time
 from pathlib import Path
@@ -15,7 +16,8 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from f1exp.config import cores
+from f1exp.config import PARALLEL_JOBS, cores
+from f1exp.run_record import Outcome
 
 log = logging.getLogger(__name__)
 
@@ -28,7 +30,7 @@ def configure_torch(cfg: DictConfig):
 
     threads = cfg.trainer.torch_threads
     if threads == "auto":
-        threads = cores() // parallel_jobs()  # jobs side by side share the cores
+        threads = cores_per_job()  # jobs side by side share the cores
         if cfg.trainer.workers == "process":  # the workers step while torch updates
             threads = torch_threads_beside_workers(threads, int(cfg.trainer.num_envs))
     torch.set_num_threads(max(1, int(threads)))
@@ -39,15 +41,22 @@ def configure_torch(cfg: DictConfig):
     return torch.device(device)
 
 
-def parallel_jobs() -> int:
-    """How many jobs of this sweep run at once on this machine (hydra/launcher=joblib)."""
+def cores_per_job() -> int:
+    """The cores this job may take: all of this process's, divided among the sweep's jobs that
+    run side by side here (joblib: n_jobs; submitit_local: all of them; Ray: what each task
+    reserves)."""
     if not HydraConfig.initialized():
-        return 1
+        return cores()
     launcher = HydraConfig.get().launcher
-    if not str(launcher.get("_target_", "")).endswith("JoblibLauncher"):
-        return 1
-    n = int(launcher.n_jobs)
-    return cores() if n < 1 else min(n, cores())
+    target = str(launcher.get("_target_", ""))
+    if target.endswith("JoblibLauncher"):
+        n = int(launcher.n_jobs)
+        return cores() // (cores() if n < 1 else min(n, cores()))
+    if target.endswith("RayLauncher"):
+        return int(launcher.ray.remote.get("num_cpus") or 1)
+    if os.environ.get(PARALLEL_JOBS):
+        return cores() // min(int(os.environ[PARALLEL_JOBS]), cores())
+    return cores()
 
 
 def train(cfg: DictConfig, run_dir: Path) -> dict:
@@ -112,6 +121,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     best = None  # the best evaluation so far: its agent is best.pt
 
     def checkpoint() -> None:
+        counters.seconds = seconds_before + time.time() - started
         save_run(run_dir / "checkpoint.pt", cfg, agent, replay, ratio, counters)
         checkpoint_timer.last = checkpoint_timer.clock()
 
@@ -125,8 +135,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
 
     first_lap_step = None
     final = {}
-    started = time.time()
-    with StopOnSignal() as stop:  # SIGINT / SIGTERM: finish the step, checkpoint, stop
+    started, seconds_before = time.time(), counters.seconds
+    with StopOnSignal(list(t.stop_signals)) as stop:  # finish the step, checkpoint, stop
         try:
             while counters.step < int(t.steps) and not stop:
                 explore = counters.step >= int(t.prefill_steps)
@@ -154,7 +164,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                     final = evaluate(step)
                     if first_lap_step is None and final["total_laps"] > 0:
                         first_lap_step = step
-                        minutes = (time.time() - started) / 60
+                        minutes = (seconds_before + time.time() - started) / 60
                         log.info(
                             "first collision-free eval lap at step %d (%.1f min)", step, minutes
                         )
@@ -170,6 +180,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                     f"stopped by {stop.name} at env step {counters.step}: checkpoint written; "
                     f"continue with resume={run_dir}",
                     stop.signum,
+                    stop.handover(),
                 )
             final = evaluate(counters.step)
             checkpoint()
@@ -192,8 +203,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     }
 
 
-def train_objective(cfg: DictConfig, run_dir: Path) -> float:
-    """train(), reduced to the figure trainer.objective names (for Hydra's sweepers)."""
+def train_objective(cfg: DictConfig, run_dir: Path) -> Outcome:
+    """train(), with the figure trainer.objective names (for Hydra's sweepers)."""
     from f1exp.evaluation.record import OBJECTIVES, objective
 
     if cfg.trainer.objective not in OBJECTIVES:  # known now, not after hours of training
@@ -201,20 +212,32 @@ def train_objective(cfg: DictConfig, run_dir: Path) -> float:
             f"trainer.objective must be one of {OBJECTIVES}, got {cfg.trainer.objective!r}"
         )
     result = train(cfg, run_dir)
-    return objective(result, str(cfg.trainer.objective), float(cfg.eval.time_limit))
+    value = objective(result, str(cfg.trainer.objective), float(cfg.eval.time_limit))
+    return Outcome(value, {"objective_name": str(cfg.trainer.objective), **result})
 
 
 def resumed_config(cfg: DictConfig, saved_cfg: DictConfig) -> DictConfig:
     """A resumed run continues with the config it was trained with; of the command line's
     overrides only trainer.steps (how far to go) applies, the others are ignored, loudly."""
     overrides = HydraConfig.get().overrides.task if HydraConfig.initialized() else []
-    ignored = [o for o in overrides if not o.startswith(("resume=", "trainer.steps=", "hydra."))]
+    original = _original_overrides(Path(cfg.resume))  # a requeued job repeats them: no news
+    ignored = [
+        o
+        for o in overrides
+        if not o.startswith(("resume=", "trainer.steps=", "hydra.")) and o not in original
+    ]
     if ignored:
         log.warning("resume: using the run's saved config; ignoring overrides %s", ignored)
     if any(o.startswith("trainer.steps=") for o in overrides):
         saved_cfg.trainer.steps = cfg.trainer.steps
     saved_cfg.resume = cfg.resume
     return saved_cfg
+
+
+def _original_overrides(run_dir: Path) -> list[str]:
+    """The command line the run was started with (its .hydra record, which resumes keep)."""
+    path = run_dir / ".hydra" / "overrides.yaml"
+    return list(OmegaConf.load(path)) if path.is_file() else []
 
 
 def hyperparameters(cfg: DictConfig) -> dict:

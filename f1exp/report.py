@@ -1,0 +1,52 @@
+"""`f1exp-report SWEEP_OR_RUN_DIR [...] [--group KEY] [--out DIR]`: the sweep report.
+
+Reads every run below the folders (each run's run.json and TensorBoard events) and writes
+report.md (per group: final evaluation with a bootstrap confidence interval over seeds, env
+steps and training minutes to the first clean lap, updates/s; failed and unfinished runs),
+runs.csv (one row per run) and curves.png. Groups: by default the runs that differ only in
+their seed; `--group encoder` (a config group) or `--group agent.opt.lr` (any config key) as
+each run recorded it when it started.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from f1exp.cli import DEBUG, fail, one_line
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(
+        prog="f1exp-report", description=__doc__, formatter_class=argparse.RawTextHelpFormatter
+    )
+    ap.add_argument("paths", nargs="+", type=Path, help="sweep or run folders")
+    ap.add_argument("--group", default=None, help="config group or key to group runs by")
+    ap.add_argument("--out", type=Path, default=None, help="folder (default: the one path given)")
+    ap.add_argument("--confidence", type=float, default=0.95, help="of the bootstrap interval")
+    ap.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples")
+    ap.add_argument("--seed", type=int, default=0, help="of the bootstrap resampling")
+    args = ap.parse_args(argv)
+    import os
+
+    from f1exp.sweep.report import Bootstrap, write_report
+    from f1exp.sweep.runs import find_runs
+
+    out = args.out or (args.paths[0] if len(args.paths) == 1 else Path("report"))
+    try:
+        runs = find_runs(args.paths)
+        if not runs:
+            raise FileNotFoundError(f"no runs (run.json or TensorBoard events) under {args.paths}")
+        ci = Bootstrap(args.confidence, args.resamples, args.seed)
+        paths = write_report(runs, args.group, out, ci)
+    except (OSError, ValueError) as err:
+        if os.environ.get(DEBUG):
+            raise
+        fail("f1exp-report", one_line(err))
+    print(paths["markdown"].read_text())
+    print("wrote " + ", ".join(str(p) for p in paths.values()), file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,121 @@
+"""The sweep report from runs written as the trainer writes them: run.json records and real
+TensorBoard event files, read back; numbers checked against hand-computed means."""
+
+import csv
+import subprocess
+import sys
+
+import pytest
+from omegaconf import OmegaConf
+from torch.utils.tensorboard import SummaryWriter
+
+from f1exp import run_record
+from f1exp.sweep.report import Bootstrap, write_report
+from f1exp.sweep.runs import find_runs
+
+
+def make_run(folder, status, encoder, seed, curves, details=None, error=None, lr=1e-4):
+    folder.mkdir(parents=True)
+    overrides = [f"encoder={encoder}", f"seed={seed}"]
+    run_record.start(folder, "f1exp-train", overrides, {"encoder": encoder}, {"num": seed})
+    if status != "running":
+        run_record.finish(folder, status, objective=(details or {}).get("mean_progress"),
+                          details=details or {}, error=error)  # fmt: skip
+    (folder / ".hydra").mkdir()
+    OmegaConf.save(OmegaConf.create({"agent": {"opt": {"lr": lr}}}), folder / ".hydra/config.yaml")
+    writer = SummaryWriter(str(folder / "tb"))
+    for tag, points in curves.items():
+        for step, value in points:
+            writer.add_scalar(tag, value, step)
+    writer.close()
+
+
+@pytest.fixture
+def sweep(tmp_path):
+    root = tmp_path / "sweep"
+    make_run(root / "0_mlp_s0", "completed", "mlp", 0, {
+        "eval/progress": [(1000, 0.2), (2000, 1.0), (3000, 1.5)],
+        "eval/collision_rate": [(1000, 1.0), (2000, 0.0), (3000, 0.0)],
+        "eval/first_lap_minutes": [(2000, 4.0)],
+        "perf/updates_per_s": [(1000, 0.0), (2000, 2.0), (3000, 4.0)],
+    }, {"mean_progress": 1.5, "mean_lap_time": 30.0, "collision_rate": 0.0})  # fmt: skip
+    make_run(root / "1_mlp_s1", "completed", "mlp", 1, {
+        "eval/progress": [(1000, 0.5), (2000, 0.8), (3000, 1.2)],
+        "eval/collision_rate": [(1000, 1.0), (2000, 1.0), (3000, 0.0)],
+        "eval/first_lap_minutes": [(3000, 6.0)],
+        "perf/updates_per_s": [(1000, 2.0), (2000, 2.0), (3000, 2.0)],
+    }, {"mean_progress": 1.2, "mean_lap_time": 34.0, "collision_rate": 0.0}, lr=3e-4)  # fmt: skip
+    make_run(root / "2_conv_s0", "failed", "conv1d", 0, {}, error="ValueError: boom")
+    make_run(root / "3_conv_s1", "running", "conv1d", 1, {"eval/progress": [(1000, 0.1)]})
+    return root
+
+
+def test_groups_means_intervals_and_the_runs_that_did_not_finish(sweep, tmp_path):
+    runs = find_runs([sweep])
+    assert [r.status for r in runs] == ["completed", "completed", "failed", "running"]
+    paths = write_report(runs, "encoder", tmp_path / "out", Bootstrap(0.95, 2000, 0))
+    text = paths["markdown"].read_text()
+    mlp = next(line for line in text.splitlines() if line.startswith("| mlp "))
+    cells = [c.strip() for c in mlp.strip("|").split("|")]
+    assert cells[1] == "2 of 2"
+    assert cells[2] == "1.35 [1.20, 1.50]"  # two seeds: the interval spans them
+    assert cells[3] == "32.0 [30.0, 34.0] (2 lapped)"
+    assert cells[4] == "2,500 [2,000, 3,000] (2 of 2)"  # first eval with a lap and no collision
+    assert cells[5] == "5.0 [4.0, 6.0]"
+    assert cells[6] == "2.50 [2.00, 3.00]"  # mean of the updates/s logged while updating
+    conv = next(line for line in text.splitlines() if line.startswith("| conv1d "))
+    assert "0 of 2" in conv
+    assert "| 2_conv_s0 | failed | None | ValueError: boom |" in text
+    assert "| 3_conv_s1 | running | 1000 | no end recorded" in text
+    rows = list(csv.DictReader(paths["csv"].open()))
+    assert [(r["run"], r["status"], r["group"]) for r in rows] == [
+        ("0_mlp_s0", "completed", "mlp"), ("1_mlp_s1", "completed", "mlp"),
+        ("2_conv_s0", "failed", "conv1d"), ("3_conv_s1", "running", "conv1d"),
+    ]  # fmt: skip
+    assert paths["png"].stat().st_size > 10_000
+
+
+def test_default_groups_are_the_runs_that_differ_only_in_seed(sweep, tmp_path):
+    paths = write_report(find_runs([sweep]), None, tmp_path / "out", Bootstrap(0.95, 100, 0))
+    groups = {r["group"] for r in csv.DictReader(paths["csv"].open())}
+    assert groups == {"encoder=mlp", "encoder=conv1d"}
+
+
+def test_a_config_key_groups_by_the_runs_original_config(sweep, tmp_path):
+    runs = find_runs([sweep / "0_mlp_s0", sweep / "1_mlp_s1"])
+    paths = write_report(runs, "agent.opt.lr", tmp_path / "out", Bootstrap(0.95, 100, 0))
+    assert {r["group"] for r in csv.DictReader(paths["csv"].open())} == {"0.0001", "0.0003"}
+    with pytest.raises(ValueError, match="no such config group or key"):
+        write_report(runs, "agent.opt.nope", tmp_path / "out", Bootstrap(0.95, 100, 0))
+
+
+def test_a_continued_run_keeps_what_it_was_started_as(tmp_path):
+    run_record.start(tmp_path, "f1exp-train", ["encoder=mlp", "seed=0"], {"encoder": "mlp"}, {})
+    run_record.finish(tmp_path, "stopped", error="stopped by SIGUSR2")
+    run_record.start(tmp_path, "f1exp-train", ["resume=x"], {"encoder": "ignored"}, {"pid": 7})
+    record = run_record.read(tmp_path)
+    assert record["status"] == "running" and record["error"] is None
+    assert record["overrides"] == ["encoder=mlp", "seed=0"]
+    assert record["choices"] == {"encoder": "mlp"}
+    assert record["continued"][0]["overrides"] == ["resume=x"] and record["continued"][0]["pid"]
+    run_record.finish(tmp_path, "completed", objective=1.0)
+    assert run_record.read(tmp_path)["status"] == "completed"
+    with pytest.raises(ValueError, match="run status"):
+        run_record.finish(tmp_path, "done")
+
+
+def test_the_command_prints_the_table_and_names_a_bad_folder(sweep, tmp_path):
+    cmd = [sys.executable, "-m", "f1exp.report", str(sweep), "--group", "encoder",
+           "--out", str(tmp_path / "r"), "--resamples", "200"]  # fmt: skip
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "| mlp | 2 of 2 |" in done.stdout and (tmp_path / "r" / "runs.csv").exists()
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    bad = subprocess.run([sys.executable, "-m", "f1exp.report", str(empty)],
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert bad.returncode == 2 and "no runs" in bad.stderr and len(bad.stderr.splitlines()) == 1
+    (empty / "run.json").write_text("{not json")
+    broken = subprocess.run([sys.executable, "-m", "f1exp.report", str(empty)],
+                            capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert broken.returncode == 2 and "run.json: not a run record" in broken.stderr
