@@ -1,6 +1,8 @@
 """Sweep throughput: the same smoke-sized training jobs with Hydra's basic launcher (one after
-another) and with hydra/launcher=joblib (side by side, each taking cores // n_jobs torch
-threads), wall clock per sweep, medians of `--repeats` interleaved rounds, and the ratio.
+another), with hydra/launcher=joblib (side by side, each taking cores // n_jobs torch
+threads) and with hydra/launcher=submitit_local (a process per job, all at once, each taking
+cores // jobs threads), wall clock per sweep, medians of `--repeats` interleaved rounds, and
+the ratio to the basic launcher.
 
     uv run python experiments/bench_sweep.py                 # 4 jobs, joblib with 2 at a time
     uv run python experiments/bench_sweep.py --jobs 4 --n-jobs 2 --repeats 3
@@ -48,6 +50,7 @@ def main() -> None:
             "hydra/launcher=joblib",
             f"hydra.launcher.n_jobs={args.n_jobs}",
         ],
+        "submitit_local (all at once)": ["hydra/launcher=submitit_local"],
     }
     times = {name: [] for name in launchers}
     with tempfile.TemporaryDirectory() as tmp:

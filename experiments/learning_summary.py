@@ -1,5 +1,5 @@
 """Summarise a training run from its TensorBoard events: when the first collision-free
-evaluation lap came (env steps and wall-clock minutes from the run's first event), and the
+evaluation lap came (env steps, and training minutes as the trainer logged them), and the
 evaluation lap times.
 
     uv run python experiments/learning_summary.py RUN_DIR
@@ -10,24 +10,25 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+from f1exp.sweep.runs import first_clean_lap, read_scalars
 
 
 def summarise(run_dir: Path) -> dict:
-    acc = EventAccumulator(str(run_dir / "tb"), size_guidance={"scalars": 0})
-    acc.Reload()
-    tags = acc.Tags()["scalars"]
-    start = min(acc.Scalars(t)[0].wall_time for t in tags)
-    progress = acc.Scalars("eval/progress")
-    collisions = {e.step: e.value for e in acc.Scalars("eval/collision_rate")}
-    laps = acc.Scalars("eval/lap_time") if "eval/lap_time" in tags else []
-    first = next((e for e in progress if e.value >= 1.0 and collisions.get(e.step) == 0.0), None)
+    scalars = read_scalars(run_dir / "tb")
+    steps, progress, wall = scalars["eval/progress"]
+    collisions = dict(zip(*scalars["eval/collision_rate"][:2], strict=True))
+    laps = scalars.get("eval/lap_time")
+    minutes = scalars.get("eval/first_lap_minutes")
     return {
-        "first_lap_step": first.step if first else None,
-        "first_lap_minutes": round((first.wall_time - start) / 60, 1) if first else None,
-        "eval": [(e.step, round(e.value, 3), collisions.get(e.step)) for e in progress],
-        "eval_lap_times": [(e.step, round(e.value, 2)) for e in laps],
-        "minutes_total": round((progress[-1].wall_time - start) / 60, 1),
+        "first_lap_step": first_clean_lap(scalars),
+        "first_lap_minutes": round(float(minutes[1][0]), 1) if minutes is not None else None,
+        "eval": [
+            (int(s), round(v, 3), collisions.get(s)) for s, v in zip(steps, progress, strict=True)
+        ],
+        "eval_lap_times": []
+        if laps is None
+        else [(int(s), round(v, 2)) for s, v in zip(*laps[:2], strict=True)],
+        "minutes_total": round((wall[-1] - min(w[2][0] for w in scalars.values())) / 60, 1),
     }
 
 

@@ -1,6 +1,6 @@
 # @package _global_
-# A tiny end-to-end run (f1exp-train experiments=smoke): every part of the trainer runs once
-# (prefill, updates, evaluation, checkpoint, TensorBoard) in about a minute on 2 cores.
+# A tiny end-to-end run: every part of the trainer once, in about a minute on 2 cores.
+# f1exp-train experiments=smoke: prefill, updates, evaluation, checkpoint, TensorBoard.
 defaults:
   - override /track: oval
   - override /sim: single_track

@@ -55,11 +55,9 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
         hydra = HydraConfig.get()
         run_dir = Path(hydra.runtime.output_dir)
         multirun = hydra.mode == RunMode.MULTIRUN
+        run_record.start(run_dir, name, list(hydra.overrides.task), _choices(hydra), _job(hydra))
         try:
             check_config(cfg, hydra.overrides.task)
-            run_record.start(
-                run_dir, name, list(hydra.overrides.task), _choices(hydra), _job(hydra)
-            )
             outcome = job(cfg, run_dir)
         except Exception as err:  # noqa: BLE001 - every failure becomes one line, or a traceback
             code = getattr(err, "exit_code", None)  # a run stopped on a signal: 128 + signal
@@ -70,8 +68,7 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
                 if handover is not None:  # the cluster's own handler (submitit: requeue)
                     handover()
                 sys.exit(code)
-            if (run_dir / run_record.FILE).exists():
-                run_record.finish(run_dir, "failed", error=one_line(err))
+            run_record.finish(run_dir, "failed", error=one_line(err))
             if os.environ.get(DEBUG):
                 raise
             if multirun:

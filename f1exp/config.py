@@ -30,6 +30,34 @@ def cores() -> int:
 PARALLEL_JOBS = "F1EXP_PARALLEL_JOBS"
 
 
+def presets(group: str) -> str:
+    """The presets of experiments/ or sweeps/, a line each with its first comment line (for
+    --help: ${f1exp_presets:experiments})."""
+    lines = []
+    for path in sorted((CONFIG_ROOT / group).glob("*.yaml")):
+        about = next(
+            (
+                line.lstrip("# ").strip()
+                for line in path.read_text().splitlines()
+                if line.startswith("#") and "@package" not in line
+            ),
+            "",
+        )
+        lines.append(f"  {group}={path.stem}".ljust(30) + about)
+    return "\n".join(lines) or "  (none)"
+
+
+def about(entry: str) -> str:
+    """The entry point's own description (its module docstring), for --help."""
+    import importlib
+
+    return (importlib.import_module(f"f1exp.{entry}").__doc__ or entry).strip()
+
+
+OmegaConf.register_new_resolver("f1exp_presets", presets, replace=True)
+OmegaConf.register_new_resolver("f1exp_about", about, replace=True)
+
+
 # hydra/launcher=ray from `uv run`: Ray would have uv build a fresh environment for its workers
 # (a download, minutes); they run in this one.
 os.environ.setdefault("RAY_ENABLE_UV_RUN_RUNTIME_ENV", "0")

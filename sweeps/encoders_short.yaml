@@ -1,6 +1,6 @@
 # @package _global_
-# sweeps=encoders cut to what the 2-core machine can run in one sitting: 30 k env steps (the default
-# MLP agent's first clean lap came at 30 k) and two seeds, 6 runs. About 25-35 min per run there with
+# sweeps=encoders cut to 30 k env steps and 2 seeds (6 runs), for a 2-core machine.
+# (The default MLP agent's first clean lap came at 30 k.) About 25-35 min per run there with
 # two runs side by side (trainer.torch_threads=1 each); see the README's encoder table.
 defaults:
   - encoders

@@ -1,7 +1,7 @@
 # @package _global_
-# A hyperparameter search with Hydra's Optuna sweeper (TPE): learning rate, train ratio and
-# imagination horizon of the DreamerV3 agent, maximising the final evaluation's mean progress
-# (trainer.objective). `f1exp-train sweeps=search [experiments=...] [hydra.sweeper.n_trials=N]`;
+# Optuna (TPE) search over learning rate, train ratio and imagination horizon.
+# Hydra's Optuna sweeper maximises the final evaluation's mean progress (trainer.objective):
+# `f1exp-train sweeps=search [experiments=...] [hydra.sweeper.n_trials=N]`;
 # with `hydra/launcher=joblib` and `hydra.sweeper.n_jobs=2` two trials run side by side. A trial
 # that fails is marked FAIL in the study and the search goes on (max_failure_rate: 1.0). The
 # sweep folder gets optimization_results.yaml (best parameters) and report.md / runs.csv (every

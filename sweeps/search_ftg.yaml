@@ -1,5 +1,5 @@
 # @package _global_
-# Tune follow-the-gap for lap time with Hydra's Optuna sweeper (TPE), through f1exp-eval:
+# Optuna (TPE) tuning of follow-the-gap for lap time, through f1exp-eval.
 # `f1exp-eval sweeps=search_ftg [track=...] [sim=...]`. Each trial drives eval.laps laps; a
 # trial without a lap scores eval.time_limit (eval.objective=lap_time), so a crash is never the
 # best. The sweep folder gets optimization_results.yaml and report.md / runs.csv (every trial).

@@ -47,3 +47,12 @@ def test_installed_wheel_evaluates_from_outside_the_checkout(tmp_path):
     assert results["provenance"]["git_commit"] is None  # not a checkout
     run(str(python), "-c", "import f1exp; f1exp.make_env('experiments=smoke').reset(seed=0)",
         cwd=outside)  # fmt: skip
+    # the launcher plugins sit in Hydra's namespace, where Hydra looks for them
+    plugin = run(str(python), "-c", "import hydra_plugins.f1exp_launchers.requeue as r; "
+                 "print(r.__file__)", cwd=outside)  # fmt: skip
+    assert str(venv) in plugin.stdout
+    sweep = run(str(venv / "bin" / "f1exp-eval"), "-m", "hydra/launcher=submitit_local",
+                "agent=ftg", "track=oval", "sim=single_track", "eval.episodes=1",
+                "eval.laps=1", "eval.render_png=false", "seed=0,1", "hydra.sweep.dir=sweep",
+                cwd=outside)  # fmt: skip
+    assert "2 of 2 jobs completed" in sweep.stderr + sweep.stdout

@@ -16,3 +16,29 @@ callbacks:
     confidence: 0.95   # of the bootstrap interval over a group's runs
     resamples: 10000
     seed: 0
+# f1exp-train --help / f1exp-eval --help
+help:
+  app_name: f1exp-${hydra.job.name}
+  header: "${f1exp_about:${hydra.job.name}}"   # the entry point's docstring
+  footer: |-
+    Any key of the config below can be overridden (key=value); -m runs a sweep (seed=0,1,2).
+    Launchers: hydra/launcher=joblib | submitit_local | submitit_slurm | ray (uv run --extra ray).
+    A sweep's report: f1exp-report SWEEP_DIR [--group KEY]. README.md has the rest.
+  template: |-
+    ${hydra.help.header}
+
+    == Configuration groups ==
+    Choose one option each (group=option):
+
+    $APP_CONFIG_GROUPS
+
+    == Experiment presets ==
+    ${f1exp_presets:experiments}
+
+    == Sweep presets ==
+    ${f1exp_presets:sweeps}
+
+    == Config ==
+    $CONFIG
+
+    ${hydra.help.footer}
