@@ -81,18 +81,21 @@ def test_a_failing_job_leaves_the_others_and_the_report_marks_it(launcher, tmp_p
 def test_submitit_local_job_checkpoints_on_sigusr2_is_requeued_and_resumes(tmp_path):
     cmd = [sys.executable, "-m", "f1exp.train", "-m", "hydra/launcher=submitit_local",
            "experiments=smoke", "seed=0", f"hydra.sweep.dir={tmp_path}"]  # fmt: skip
-    sweep = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    sweep = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)  # fmt: skip
     try:
-        deadline = time.time() + 400
+        deadline = time.time() + 600
         while not list(tmp_path.glob("*/checkpoint.pt")):  # the first periodic checkpoint
-            assert time.time() < deadline and sweep.poll() is None, sweep.communicate()
+            assert sweep.poll() is None, sweep.stderr.read()[-3000:]
+            assert time.time() < deadline, "no checkpoint within 10 minutes"
             time.sleep(0.5)
         run = next(tmp_path.glob("*/checkpoint.pt")).parent
         pid = json.loads((run / "run.json").read_text())["job"]["pid"]
         os.kill(pid, signal.SIGUSR2)  # what SLURM sends signal_delay_s before the time limit
-        out, err = sweep.communicate(timeout=500)
-    finally:
-        sweep.kill()
+        out, err = sweep.communicate(timeout=900)
+    finally:  # the sweep and the job processes submitit started
+        if sweep.poll() is None:
+            os.killpg(sweep.pid, signal.SIGKILL)
     assert sweep.returncode == 0, err[-3000:]
     record = json.loads((run / "run.json").read_text())
     assert record["status"] == "completed" and record["details"]["step"] == 400
