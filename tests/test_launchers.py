@@ -79,8 +79,9 @@ def test_a_failing_job_leaves_the_others_and_the_report_marks_it(launcher, tmp_p
 
 
 def test_submitit_local_job_checkpoints_on_sigusr2_is_requeued_and_resumes(tmp_path):
-    cmd = [sys.executable, "-m", "f1exp.train", "-m", "hydra/launcher=submitit_local",
-           "experiments=smoke", "seed=0", f"hydra.sweep.dir={tmp_path}"]  # fmt: skip
+    job = ["experiments=smoke", "trainer.steps=300", "trainer.checkpoint_every=100", "seed=0"]
+    cmd = [sys.executable, "-m", "f1exp.train", "-m", "hydra/launcher=submitit_local", *job,
+           f"hydra.sweep.dir={tmp_path}"]  # fmt: skip
     sweep = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                              start_new_session=True)  # fmt: skip
     try:
@@ -98,14 +99,14 @@ def test_submitit_local_job_checkpoints_on_sigusr2_is_requeued_and_resumes(tmp_p
             os.killpg(sweep.pid, signal.SIGKILL)
     assert sweep.returncode == 0, err[-3000:]
     record = json.loads((run / "run.json").read_text())
-    assert record["status"] == "completed" and record["details"]["step"] == 400
+    assert record["status"] == "completed" and record["details"]["step"] == 300
     assert len(record["continued"]) == 1 and record["continued"][0]["pid"] != pid
-    assert record["overrides"] == ["experiments=smoke", "seed=0"]  # what the run is
+    assert record["overrides"] == job  # what the run is
     log = (run / "train.log").read_text()
     job_err = "".join(p.read_text() for p in tmp_path.glob(".submitit/*/*_log.err"))
     stopped = int(job_err.split("stopped by SIGUSR2 at env step ")[1].split(":")[0])
     assert f"at env step {stopped} (" in log.split("resumed ")[1]  # no step lost but the last
-    assert OmegaConf.load(run / ".hydra/overrides.yaml") == ["experiments=smoke", "seed=0"]
+    assert OmegaConf.load(run / ".hydra/overrides.yaml") == job
     requeued = list((run / ".hydra").glob("requeued_*/overrides.yaml"))
     assert len(requeued) == 1 and any("resume=" in o for o in OmegaConf.load(requeued[0]))
     assert "ignoring overrides" not in log  # the repeated sweep overrides are no news
