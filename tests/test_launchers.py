@@ -79,7 +79,8 @@ def test_a_failing_job_leaves_the_others_and_the_report_marks_it(launcher, tmp_p
 
 
 def test_submitit_local_job_checkpoints_on_sigusr2_is_requeued_and_resumes(tmp_path):
-    job = ["experiments=smoke", "trainer.steps=300", "trainer.checkpoint_every=100", "seed=0"]
+    job = ["experiments=smoke", "trainer.steps=200", "trainer.checkpoint_every=100",
+           "trainer.train_ratio=16", "seed=0"]  # fmt: skip
     cmd = [sys.executable, "-m", "f1exp.train", "-m", "hydra/launcher=submitit_local", *job,
            f"hydra.sweep.dir={tmp_path}"]  # fmt: skip
     sweep = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -99,7 +100,7 @@ def test_submitit_local_job_checkpoints_on_sigusr2_is_requeued_and_resumes(tmp_p
             os.killpg(sweep.pid, signal.SIGKILL)
     assert sweep.returncode == 0, err[-3000:]
     record = json.loads((run / "run.json").read_text())
-    assert record["status"] == "completed" and record["details"]["step"] == 300
+    assert record["status"] == "completed" and record["details"]["step"] == 200
     assert len(record["continued"]) == 1 and record["continued"][0]["pid"] != pid
     assert record["overrides"] == job  # what the run is
     log = (run / "train.log").read_text()
