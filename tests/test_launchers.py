@@ -57,7 +57,10 @@ def test_joblib_runs_jobs_side_by_side_sharing_the_cores(tmp_path):
         assert (log.parent / "checkpoint.pt").exists()
     (a0, a1), (b0, b1) = (log_span(log) for log in logs)
     assert a0 < b1 and b0 < a1, "the two jobs did not overlap in time"
-    assert "2 of 2 runs" in (tmp_path / "report.md").read_text() or (tmp_path / "runs.csv").exists()
+    for record in records(tmp_path).values():  # f1exp-train returns trainer.objective to Hydra
+        assert record["status"] == "completed" and record["details"]["step"] == 200
+        assert record["objective"] == record["details"]["mean_progress"]
+    assert (tmp_path / "report.md").exists() and (tmp_path / "runs.csv").exists()
 
 
 @pytest.mark.parametrize("launcher", list(LAUNCHERS))
