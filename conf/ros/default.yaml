@@ -1,6 +1,7 @@
 # ROS 2 deployment (f1exp-drive, f1exp-sim-bridge, sim=ros): f1tenth_gym_ros topic names and frames.
-transport: auto          # auto: rclpy when ROS 2 is sourced (ROS_DISTRO set), else dds (cyclonedds)
+transport: auto          # rclpy | dds (cyclonedds, no ROS needed) | auto: rclpy where it imports, else dds
 domain_id: null          # null: ROS_DOMAIN_ID from the environment (0 when unset), as ROS 2 does
+use_sim_time: false      # true: header stamps from /clock (0 until it comes), as ROS 2's parameter
 topics:
   scan: /scan                  # sensor_msgs/LaserScan, sim/car -> driver
   odom: /ego_racecar/odom      # nav_msgs/Odometry, sim/car -> driver
@@ -37,3 +38,4 @@ bridge:
   rate: 1.0                # sim seconds per wall second (> 1: faster than real time)
   duration: null           # s of sim time to serve, then exit (null: until Ctrl-C)
   report_every: 5.0        # s of sim time between progress log lines
+  clock: false             # publish /clock (rosgraph_msgs/Clock) with the scans' stamps, for use_sim_time nodes

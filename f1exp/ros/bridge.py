@@ -6,8 +6,9 @@ car's frame) after every reset and control step; takes the newest /drive command
 speed) and /initialpose (reset to that pose at rest, in place of the next step). Steps in real
 time at the backend's control rate, times ros.bridge.rate. Scans advertise the beams they have:
 angle_increment = fov / (beams - 1), angle_max = -angle_min (f1tenth_gym_ros advertises
-fov / beams; the driver accepts both). It logs lap progress and collisions, and writes them to
-bridge.json in the run directory.
+fov / beams; the driver accepts both). With ros.bridge.clock it publishes /clock with the same
+stamps before each scan, so nodes with use_sim_time follow the simulator at any rate. It logs
+lap progress and collisions, and writes them to bridge.json in the run directory.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from f1exp.config import CONF_DIR, set_search_root
 from f1exp.envs.laps import LapCounter
 from f1exp.ros.convert import quaternion_msg, time_msg, yaw_of
 from f1exp.ros.settings import RosSettings, ros_settings
-from f1exp.ros.transport import StopOnSignal, Transport, make_transport, spin
+from f1exp.ros.transport import CLOCK_TOPIC, StopOnSignal, Transport, make_transport, spin
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import SimBackend
 
@@ -47,6 +48,7 @@ class SimBridge:
         start_pose: np.ndarray,
         rng: np.random.Generator,
         wrong_way_distance: float,
+        clock: bool = False,
     ) -> None:
         self.transport, self.msgs = transport, transport.msgs
         self.backend, self.lidar, self.track, self.rng = backend, lidar, track, rng
@@ -54,6 +56,7 @@ class SimBridge:
         t, m = settings.topics, self.msgs
         self._scan = transport.publisher(t.scan, m.LaserScan, settings.publish)
         self._odom = transport.publisher(t.odom, m.Odometry, settings.publish)
+        self._clock = transport.publisher(CLOCK_TOPIC, m.Clock, settings.publish) if clock else None
         transport.subscribe(t.drive, m.AckermannDriveStamped, self.on_drive, settings.stream)
         transport.subscribe(
             t.initialpose, m.PoseWithCovarianceStamped, self.on_pose, settings.event
@@ -113,6 +116,8 @@ class SimBridge:
     def publish(self, state) -> None:
         """The scan (with the LiDAR's noise, as the env measures it) and odometry of `state`."""
         stamp = time_msg(self.msgs, self._epoch + self.t)
+        if self._clock is not None:
+            self._clock(self.msgs.Clock(clock=stamp))
         self._scan(self.scan_msg(self.lidar.measure(self.backend.scan(), self.rng), stamp))
         self._odom(self.odom_msg(state, stamp))
 
@@ -175,6 +180,7 @@ def build_bridge(cfg: DictConfig, transport: Transport) -> SimBridge:
         start_pose=track.pose_at(float(start.s), float(start.lateral)),
         rng=np.random.default_rng(int(cfg.seed)),
         wrong_way_distance=float(cfg.env.wrong_way.distance),
+        clock=bool(cfg.ros.bridge.clock),
     )
 
 
@@ -187,6 +193,8 @@ def run_bridge(
     rate, duration, report = float(b.rate), b.duration, float(b.report_every)
     if rate <= 0 or report <= 0:
         raise ValueError(f"ros.bridge.rate and report_every must be > 0, got {rate}, {report}")
+    if settings.use_sim_time:
+        raise ValueError("ros.use_sim_time: the bridge is the simulator; it keeps the wall clock")
     transport = make_transport(settings.transport, str(b.node_name), settings.domain_id)
     stop = should_stop or StopOnSignal()
     try:

@@ -4,6 +4,7 @@ ROS 2 names the DDS topic of `/scan` "rt/scan" and the type of sensor_msgs/msg/L
 "sensor_msgs::msg::dds_::LaserScan_" (see dds_msgs.py), and samples are XCDR1. Participants join
 domain `ROS_DOMAIN_ID` like rclpy; CYCLONEDDS_URI configures Cyclone (network interface, ...).
 Callbacks run in `spin_once`, on the caller's thread, from one wait set over all readers.
+With `use_sim_time`, `now()` is the newest /clock message's time (0 before the first), as in ROS.
 """
 
 from __future__ import annotations
@@ -28,8 +29,9 @@ from cyclonedds.topic import Topic
 from cyclonedds.util import duration
 
 from f1exp.ros import dds_msgs
+from f1exp.ros.convert import seconds
 from f1exp.ros.settings import QosProfile
-from f1exp.ros.transport import Transport
+from f1exp.ros.transport import CLOCK_QOS, CLOCK_TOPIC, Transport
 
 # ROS 2 prefix of topic names on DDS ("rt" = ROS topic).
 TOPIC_PREFIX = "rt/"
@@ -67,13 +69,23 @@ def dds_qos(qos: QosProfile) -> Qos:
 class DdsTransport(Transport):
     msgs = dds_msgs
 
-    def __init__(self, domain_id: int) -> None:
+    def __init__(self, domain_id: int, use_sim_time: bool = False) -> None:
         self.domain_id = domain_id
         self._participant = DomainParticipant(domain_id)
         self._waitset = WaitSet(self._participant)
         self._topics: dict[str, Topic] = {}
         self._readers: list[tuple[DataReader, ReadCondition, Callable[[Any], None], int]] = []
         self._keep: list[Any] = []  # writers, so they live as long as the transport
+        self._sim_time: float | None = None
+        if use_sim_time:
+            self._sim_time = 0.0
+            self.subscribe(CLOCK_TOPIC, dds_msgs.Clock, self._on_clock, CLOCK_QOS)
+
+    def _on_clock(self, msg) -> None:
+        self._sim_time = seconds(msg.clock)
+
+    def now(self) -> float:
+        return super().now() if self._sim_time is None else self._sim_time
 
     def _topic(self, ros_topic: str, msg_type: type) -> Topic:
         name = dds_topic_name(ros_topic)

@@ -68,7 +68,7 @@ def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -
     """Drive until `should_stop()` (default: SIGINT or SIGTERM)."""
     settings = ros_settings(cfg.ros)
     transport = make_transport(
-        settings.transport, str(cfg.ros.driver.node_name), settings.domain_id
+        settings.transport, str(cfg.ros.driver.node_name), settings.domain_id, settings.use_sim_time
     )
     try:
         node = build_driver(cfg, transport)

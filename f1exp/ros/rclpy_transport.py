@@ -1,7 +1,9 @@
-"""ROS 2 through rclpy, when a ROS 2 (Humble or later) installation is sourced.
+"""ROS 2 through rclpy: a sourced ROS 2 (Humble or later), or the `ros` group's Jazzy wheels.
 
 The node gets its own rclpy context, so several transports can live in one process (the bridge
-and a RosBackend in a test, say). Stamps come from the node's clock, so `use_sim_time` works.
+and a RosBackend in a test, say). Stamps come from the node's clock, which follows /clock when
+`use_sim_time` is set. ackermann_msgs comes from the ROS installation where it has the package,
+else it is built once from its message definitions (f1exp.ros.rosidl_build).
 """
 
 from __future__ import annotations
@@ -11,7 +13,6 @@ from types import SimpleNamespace
 from typing import Any
 
 import rclpy
-from ackermann_msgs.msg import AckermannDrive, AckermannDriveStamped
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import (
     Point,
@@ -26,14 +27,18 @@ from geometry_msgs.msg import (
 from nav_msgs.msg import Odometry
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Empty, Header
 
+from f1exp.ros.rosidl_build import load_ackermann_msgs
 from f1exp.ros.settings import QosProfile
 from f1exp.ros.transport import Transport
 
 NANOSECONDS = 1e-9
+ackermann = load_ackermann_msgs()
 
 
 def rclpy_qos(qos: QosProfile) -> QoSProfile:
@@ -52,6 +57,7 @@ def rclpy_qos(qos: QosProfile) -> QoSProfile:
 class RclpyTransport(Transport):
     msgs = SimpleNamespace(
         Time=Time,
+        Clock=Clock,
         Header=Header,
         Empty=Empty,
         Point=Point,
@@ -64,15 +70,19 @@ class RclpyTransport(Transport):
         TwistWithCovariance=TwistWithCovariance,
         Odometry=Odometry,
         LaserScan=LaserScan,
-        AckermannDrive=AckermannDrive,
-        AckermannDriveStamped=AckermannDriveStamped,
+        AckermannDrive=ackermann.AckermannDrive,
+        AckermannDriveStamped=ackermann.AckermannDriveStamped,
     )
 
-    def __init__(self, node_name: str, domain_id: int) -> None:
+    def __init__(self, node_name: str, domain_id: int, use_sim_time: bool = False) -> None:
         self.domain_id = domain_id
         self._context = Context()
         rclpy.init(context=self._context, domain_id=domain_id)
-        self._node = rclpy.create_node(node_name, context=self._context)
+        self._node = rclpy.create_node(
+            node_name,
+            context=self._context,
+            parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, use_sim_time)],
+        )
         self._executor = SingleThreadedExecutor(context=self._context)
         self._executor.add_node(self._node)
 

@@ -51,6 +51,7 @@ class Frames:
 class RosSettings:
     transport: str
     domain_id: int
+    use_sim_time: bool  # stamps from /clock, as ROS 2's parameter of that name
     topics: Topics
     frames: Frames
     # publish: every publisher; stream: subscriptions to periodic data (scan, odom, drive),
@@ -85,9 +86,13 @@ def ros_settings(ros_cfg: DictConfig) -> RosSettings:
     if transport not in TRANSPORTS:
         raise ValueError(f"ros.transport must be one of {TRANSPORTS}, got {transport!r}")
     domain = ros_cfg.get("domain_id")
+    sim_time = ros_cfg.use_sim_time
+    if not isinstance(sim_time, bool):
+        raise ValueError(f"ros.use_sim_time must be true or false, got {sim_time!r}")
     return RosSettings(
         transport=transport,
         domain_id=ros_domain_id(None if domain is None else int(domain)),
+        use_sim_time=sim_time,
         topics=Topics(**{k: str(v) for k, v in ros_cfg.topics.items()}),
         frames=Frames(**{k: str(v) for k, v in ros_cfg.frames.items()}),
         publish=_qos(ros_cfg, "publish"),

@@ -62,7 +62,9 @@ class RosBackend(SimBackend):
         self.matcher = ScanMatcher(lidar.angles(), "resample", angle_tolerance)
         settings = ros_settings(ros)
         self.topics, self.frames = settings.topics, settings.frames
-        self.transport = make_transport(settings.transport, node_name, settings.domain_id)
+        self.transport = make_transport(
+            settings.transport, node_name, settings.domain_id, settings.use_sim_time
+        )
         m, t = self.transport.msgs, self.topics
         self.msgs = m
         self._drive = self.transport.publisher(t.drive, m.AckermannDriveStamped, settings.publish)

@@ -7,13 +7,17 @@ attribute), so the same code runs under rclpy and under the ROS-free DDS transpo
 
 from __future__ import annotations
 
-import os
+import importlib.util
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from typing import Any
 
 from f1exp.ros.settings import QosProfile
+
+# Simulated time (use_sim_time): the topic and QoS every ROS 2 node's time source uses.
+CLOCK_TOPIC = "/clock"
+CLOCK_QOS = QosProfile("best_effort", 1, "volatile")
 
 
 class Transport(ABC):
@@ -42,24 +46,31 @@ class Transport(ABC):
         """Leave the ROS graph."""
 
 
-def ros2_sourced() -> bool:
-    """Whether a ROS 2 installation is sourced in this shell (setup.bash sets ROS_DISTRO)."""
-    return bool(os.environ.get("ROS_DISTRO")) and bool(os.environ.get("AMENT_PREFIX_PATH"))
+def rclpy_available() -> bool:
+    """Whether rclpy can be imported: ROS 2 sourced, or the `ros` group's wheels installed."""
+    return importlib.util.find_spec("rclpy") is not None
 
 
-def make_transport(kind: str, node_name: str, domain_id: int) -> Transport:
-    """`kind` = rclpy | dds | auto (rclpy when ROS 2 is sourced, Cyclone DDS otherwise)."""
+def make_transport(
+    kind: str, node_name: str, domain_id: int, use_sim_time: bool = False
+) -> Transport:
+    """`kind` = rclpy | dds | auto (rclpy where it imports, Cyclone DDS otherwise).
+
+    With `use_sim_time`, `now()` follows the /clock topic (0 until its first message), as ROS 2
+    nodes do.
+    """
     if kind == "auto":
-        kind = "rclpy" if ros2_sourced() else "dds"
+        kind = "rclpy" if rclpy_available() else "dds"
     if kind == "rclpy":
         try:
             from f1exp.ros.rclpy_transport import RclpyTransport
         except ImportError as e:
             raise RuntimeError(
                 f"ros.transport=rclpy but rclpy does not import ({e}); source "
-                "/opt/ros/humble/setup.bash, or use ros.transport=dds"
+                "/opt/ros/humble/setup.bash or `uv sync --inexact --group ros`, or use "
+                "ros.transport=dds"
             ) from e
-        return RclpyTransport(node_name, domain_id)
+        return RclpyTransport(node_name, domain_id, use_sim_time)
     if kind == "dds":
         try:
             from f1exp.ros.dds_transport import DdsTransport
@@ -67,7 +78,7 @@ def make_transport(kind: str, node_name: str, domain_id: int) -> Transport:
             raise RuntimeError(
                 f"ros.transport=dds needs Cyclone DDS for Python ({e}): pip install 'f1exp[dds]'"
             ) from e
-        return DdsTransport(domain_id)
+        return DdsTransport(domain_id, use_sim_time)
     raise ValueError(f"ros.transport must be auto, rclpy or dds, got {kind!r}")
 
 

@@ -9,16 +9,14 @@ from pathlib import Path
 import pytest
 from omegaconf import OmegaConf
 
-from f1exp.ros.settings import ros_settings
+from f1exp.ros.loopback import loopback_env
+from f1exp.ros.settings import QosProfile, ros_settings
 from f1exp.ros.transport import Transport
 
 REPO = Path(__file__).resolve().parents[2]
-# Cyclone DDS restricted to the loopback interface, so tests never leave the machine.
-LOOPBACK_URI = (
-    "<CycloneDDS><Domain><General><Interfaces>"
-    '<NetworkInterface address="127.0.0.1" multicast="true"/>'
-    "</Interfaces></General></Domain></CycloneDDS>"
-)
+# What f1tenth_gym_ros asks of every publisher and subscription it makes (a plain depth of 10
+# in rclpy: reliable, volatile, keep last 10); the ROS-side peers of the tests use it too.
+GYM_ROS_QOS = QosProfile("reliable", 10, "volatile")
 
 
 class MemoryTransport(Transport):
@@ -67,44 +65,95 @@ def settings():
     return ros_settings(OmegaConf.load(REPO / "conf" / "ros" / "default.yaml"))
 
 
+def rclpy_ready() -> str | None:
+    """Why the rclpy transport cannot run here (None: it can, ackermann_msgs built or found)."""
+    import importlib.util
+
+    if importlib.util.find_spec("rclpy") is None:
+        return "rclpy is not installed: uv sync --inexact --group ros"
+    from f1exp.ros import rosidl_build
+
+    try:
+        import ackermann_msgs.msg  # noqa: F401 - a sourced ROS with the package
+    except ImportError:
+        if not rosidl_build.ros_prefixes():
+            return "no rosidl generators to build ackermann_msgs: uv sync --inexact --group ros"
+        missing = rosidl_build.missing_tools()
+        if missing:
+            return f"building ackermann_msgs for rclpy needs {', '.join(missing)}"
+        rosidl_build.built_package()  # a failing build is a failure, not a skip
+    return None
+
+
+@pytest.fixture(scope="session")
+def loopback_files(tmp_path_factory):
+    return loopback_env(tmp_path_factory.mktemp("loopback"))
+
+
 @pytest.fixture
-def dds_env(monkeypatch):
-    """Environment for a DDS test: loopback only, and a domain of its own against cross-talk."""
+def dds_env(monkeypatch, loopback_files):
+    """A DDS test's environment: loopback only (both vendors), a domain of its own."""
     pytest.importorskip("cyclonedds")
     env = dict(os.environ)
     env.update(
-        CYCLONEDDS_URI=LOOPBACK_URI,
+        loopback_files,
         ROS_DOMAIN_ID=str(random.SystemRandom().randint(1, 200)),
         F1EXP_ROOT=str(REPO),
         OMP_NUM_THREADS="1",
         PYTHONUNBUFFERED="1",
     )
-    env.pop("ROS_DISTRO", None)  # the DDS transport, even where ROS 2 happens to be sourced
-    for key in ("CYCLONEDDS_URI", "ROS_DOMAIN_ID"):
+    for key in (*loopback_files, "ROS_DOMAIN_ID"):
         monkeypatch.setenv(key, env[key])
-    monkeypatch.delenv("ROS_DISTRO", raising=False)
     return env
 
 
-class DdsPeer:
-    """The test's end of a DDS conversation: publishes scans/odom, records /drive with times."""
+@pytest.fixture(scope="session")
+def rclpy_transport_ready():
+    reason = rclpy_ready()
+    if reason:
+        pytest.skip(reason)
 
-    def __init__(self, settings) -> None:
+
+# The middleware of each end of a test's conversation: the node under test, the test's peer.
+# "rclpy" is the real ROS 2 stack (rclpy on Fast DDS), "dds" f1exp's Cyclone DDS transport; a
+# pair of both is what a car running ROS 2 and a laptop without it make.
+PAIRS = {
+    "dds": ("dds", "dds"),
+    "rclpy": ("rclpy", "rclpy"),
+    "cross_vendor": ("dds", "rclpy"),
+}
+
+
+@pytest.fixture(params=list(PAIRS))
+def pair(request):
+    """(node transport, peer transport); skips a pair needing rclpy where it cannot run."""
+    node, peer = PAIRS[request.param]
+    if "rclpy" in (node, peer):
+        request.getfixturevalue("rclpy_transport_ready")
+    return node, peer
+
+
+class Peer:
+    """The test's end of a ROS conversation: publishes scans/odom, records /drive with times."""
+
+    def __init__(self, kind: str, settings) -> None:
         import time
 
-        from f1exp.ros.dds_transport import DdsTransport
-        from f1exp.ros.settings import QosProfile, ros_domain_id
+        from f1exp.ros.settings import ros_domain_id
+        from f1exp.ros.transport import make_transport
 
         self.time = time
-        self.transport = t = DdsTransport(ros_domain_id())
+        self.transport = t = make_transport(kind, "f1exp_test_peer", ros_domain_id())
         m = self.msgs = t.msgs
-        # The peer listens reliably with a deep history so that no command goes unseen.
-        keep_all = QosProfile("reliable", 1000, "volatile")
-        self.publish_scan = t.publisher("/scan", m.LaserScan, settings.publish)
-        self.publish_odom = t.publisher("/ego_racecar/odom", m.Odometry, settings.publish)
+        # f1tenth_gym_ros's QoS on the ROS side; the DDS peer listens reliably with a deep
+        # history so that no command goes unseen.
+        publish = GYM_ROS_QOS if kind == "rclpy" else settings.publish
+        listen = GYM_ROS_QOS if kind == "rclpy" else QosProfile("reliable", 1000, "volatile")
+        self.publish_scan = t.publisher("/scan", m.LaserScan, publish)
+        self.publish_odom = t.publisher("/ego_racecar/odom", m.Odometry, publish)
         self.publish_reset = t.publisher("/f1exp/reset", m.Empty, settings.event)
         self.drives: list[tuple[float, object]] = []
-        t.subscribe("/drive", m.AckermannDriveStamped, self._on_drive, keep_all)
+        t.subscribe("/drive", m.AckermannDriveStamped, self._on_drive, listen)
 
     def _on_drive(self, msg) -> None:
         self.drives.append((self.time.monotonic(), msg))
@@ -135,12 +184,31 @@ class DdsPeer:
             ranges=[float(r) for r in ranges],
         )
 
+    def odom(self, speed: float, stamp=0.0):
+        from f1exp.ros.convert import time_msg
+
+        m = self.msgs
+        twist = m.TwistWithCovariance(twist=m.Twist(linear=m.Vector3(x=float(speed))))
+        return m.Odometry(
+            header=m.Header(stamp=time_msg(m, stamp), frame_id="map"),
+            child_frame_id="ego_racecar/base_link",
+            twist=twist,
+        )
+
     def close(self) -> None:
         self.transport.close()
 
 
 @pytest.fixture
 def dds_peer(dds_env, settings):
-    peer = DdsPeer(settings)
+    peer = Peer("dds", settings)
     yield peer
     peer.close()
+
+
+@pytest.fixture
+def peer(pair, dds_env, settings):
+    """The test's peer on the pair's peer transport."""
+    p = Peer(pair[1], settings)
+    yield p
+    p.close()

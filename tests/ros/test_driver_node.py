@@ -1,4 +1,9 @@
-"""The driver node as a process (`python -m f1exp.ros.drive agent=ftg`), over loopback DDS."""
+"""The driver node as a process (`python -m f1exp.ros.drive agent=ftg`), over loopback DDS.
+
+Each test runs for every pair of middlewares (conftest.PAIRS): the node and its peer both on
+Cyclone DDS, both on the real ROS 2 stack (rclpy on Fast DDS), and the node on Cyclone DDS with
+an rclpy peer (cross-vendor: scan and odometry in, /drive out).
+"""
 
 from __future__ import annotations
 
@@ -24,15 +29,15 @@ def corridor(n=1080, fov=4.7, half_width=1.0):
 
 
 @pytest.fixture
-def driver(dds_env, dds_peer, tmp_path):
+def driver(pair, dds_env, peer, tmp_path):
     cmd = [sys.executable, "-m", "f1exp.ros.drive", "agent=ftg", "~track", "~sim"]
-    cmd += [f"hydra.run.dir={tmp_path}", "ros.transport=dds"]
+    cmd += [f"hydra.run.dir={tmp_path}", f"ros.transport={pair[0]}"]
     proc = subprocess.Popen(
         cmd, env=dds_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     )
     try:
         # Before its first scan the node publishes speed 0 every watchdog period.
-        dds_peer.wait_for(lambda: dds_peer.drives or proc.poll() is not None, STARTUP_S, "the node")
+        peer.wait_for(lambda: peer.drives or proc.poll() is not None, STARTUP_S, "the node")
         assert proc.poll() is None, proc.stdout.read()
         yield proc
     finally:
@@ -42,8 +47,9 @@ def driver(dds_env, dds_peer, tmp_path):
         print(out)
 
 
-def stream(peer, ranges_list, **kw):
+def stream(peer, ranges_list, speed=2.0, **kw):
     for ranges in ranges_list:
+        peer.publish_odom(peer.odom(speed))
         peer.publish_scan(peer.scan(ranges, **kw))
         peer.spin_for(SCAN_DT)
 
@@ -52,15 +58,15 @@ def commands(peer, since=0.0):
     return [(t, d.drive.steering_angle, d.drive.speed) for t, d in peer.drives if t >= since]
 
 
-def test_drives_then_watchdog_stops_when_scans_stop(driver, dds_peer):
-    assert all(speed == 0.0 for _, _, speed in commands(dds_peer))  # stopped until a scan
-    stream(dds_peer, [corridor()] * 40)
-    last_scan = dds_peer.time.monotonic() - SCAN_DT
-    moving = [c for c in commands(dds_peer) if c[2] > 0]
+def test_drives_then_watchdog_stops_when_scans_stop(driver, peer):
+    assert all(speed == 0.0 for _, _, speed in commands(peer))  # stopped until a scan
+    stream(peer, [corridor()] * 40)
+    last_scan = peer.time.monotonic() - SCAN_DT
+    moving = [c for c in commands(peer) if c[2] > 0]
     assert len(moving) >= 30  # one command per scan (a few may still be in flight)
     assert all(abs(steer) < 0.05 for _, steer, _ in moving)  # straight down the corridor
-    dds_peer.spin_for(3 * TIMEOUT)
-    after = commands(dds_peer, since=last_scan)
+    peer.spin_for(3 * TIMEOUT)
+    after = commands(peer, since=last_scan)
     stops = [t for t, _, speed in after if speed == 0.0]
     assert stops, "no stop command after the scans stopped"
     # Not before the timeout, and within the timeout plus one watchdog period and some slack
@@ -72,7 +78,7 @@ def test_drives_then_watchdog_stops_when_scans_stop(driver, dds_peer):
     assert driver.wait(timeout=30) == 0
 
 
-def test_bad_scans_never_crash_the_node_nor_give_nan(driver, dds_peer):
+def test_bad_scans_never_crash_the_node_nor_give_nan(pair, driver, peer):
     good = corridor()
     bad = {
         "nan": np.full(1080, np.nan),
@@ -81,19 +87,20 @@ def test_bad_scans_never_crash_the_node_nor_give_nan(driver, dds_peer):
         "-inf mix": np.where(np.arange(1080) % 2, -np.inf, good),
     }
     for ranges in bad.values():
-        stream(dds_peer, [ranges] * 4)
+        stream(peer, [ranges] * 4)
     for n in (720, 1081, 1, 0, 4000):
-        stream(dds_peer, [corridor(n)] * 4, increment=4.7 / max(n - 1, 1))
-    stream(dds_peer, [good] * 4, increment=math.nan)
-    stream(dds_peer, [good] * 8)
+        stream(peer, [corridor(n)] * 4, increment=4.7 / max(n - 1, 1))
+    stream(peer, [good] * 4, increment=math.nan)
+    stream(peer, [good] * 8)
     assert driver.poll() is None
-    cmds = commands(dds_peer)
+    cmds = commands(peer)
     assert all(math.isfinite(steer) and math.isfinite(speed) for _, steer, speed in cmds)
     assert all(abs(steer) <= 0.4189 + 1e-6 for _, steer, _ in cmds)
     assert cmds[-1][2] > 0  # still driving on good scans
     driver.send_signal(signal.SIGINT)
     out = driver.communicate(timeout=30)[0]
     assert driver.returncode == 0, out
+    assert f"on {'Rclpy' if pair[0] == 'rclpy' else 'Dds'}Transport" in out
     assert "720 beams" in out and "resampling by angle" in out
     assert "refusing scans of 0 beams" in out
     assert out.count("every nan rad") == 1  # one line per change, not per scan

@@ -1,0 +1,3 @@
+# A time-stamped AckermannDrive command.
+std_msgs/Header header
+AckermannDrive drive
