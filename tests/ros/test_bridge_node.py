@@ -1,4 +1,8 @@
-"""End to end over loopback DDS: f1exp-sim-bridge and the driver node (or sim=ros) as processes."""
+"""End to end over loopback DDS: f1exp-sim-bridge and the driver node (or sim=ros) as processes.
+
+Over Cyclone DDS alone, over the real ROS 2 stack alone (rclpy on Fast DDS), and across the
+two vendors: the car's side on ROS 2 (rclpy), f1exp's on Cyclone DDS, or the other way round.
+"""
 
 from __future__ import annotations
 
@@ -17,8 +21,8 @@ DRIVE_S = 25.0
 STARTUP_S = 60.0  # imports, scene build and DDS discovery on a busy 2-core machine
 
 
-def launch(module, env, *overrides):
-    cmd = [sys.executable, "-m", module, *SIM, "ros.transport=dds", *overrides]
+def launch(module, env, transport, *overrides):
+    cmd = [sys.executable, "-m", module, *SIM, f"ros.transport={transport}", *overrides]
     return subprocess.Popen(
         cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     )
@@ -32,8 +36,24 @@ def stop(proc) -> str:
     return out
 
 
-def test_driver_node_laps_the_oval_on_the_bridge(dds_env, dds_peer, tmp_path):
-    driver = launch("f1exp.ros.drive", dds_env, *FTG, f"hydra.run.dir={tmp_path / 'drive'}")
+def need_rclpy(request, *transports):
+    if "rclpy" in transports:
+        request.getfixturevalue("rclpy_transport_ready")
+
+
+# (bridge, driver): the cross-vendor pair is a simulator on Cyclone DDS driven by ROS 2's rclpy.
+@pytest.mark.parametrize(
+    "bridge_t, driver_t",
+    [("dds", "dds"), ("rclpy", "rclpy"), ("dds", "rclpy")],
+    ids=["dds", "rclpy", "cross_vendor"],
+)
+def test_driver_node_laps_the_oval_on_the_bridge(
+    request, bridge_t, driver_t, dds_env, dds_peer, tmp_path
+):
+    need_rclpy(request, bridge_t, driver_t)
+    driver = launch(
+        "f1exp.ros.drive", dds_env, driver_t, *FTG, f"hydra.run.dir={tmp_path / 'drive'}"
+    )
     bridge = None
     try:
         # The node is up once it publishes its stop commands (no scan yet).
@@ -42,6 +62,7 @@ def test_driver_node_laps_the_oval_on_the_bridge(dds_env, dds_peer, tmp_path):
         bridge = launch(
             "f1exp.ros.bridge",
             dds_env,
+            bridge_t,
             f"ros.bridge.rate={RATE}",
             f"ros.bridge.duration={DRIVE_S}",
             f"hydra.run.dir={tmp_path / 'bridge'}",
@@ -59,12 +80,20 @@ def test_driver_node_laps_the_oval_on_the_bridge(dds_env, dds_peer, tmp_path):
     assert summary["laps"] >= 1 and summary["progress"] > 1.0
 
 
-def test_env_on_sim_ros_drives_resets_and_detects_collisions(dds_env, tmp_path):
+# The cross-vendor case: the simulator on ROS 2 (rclpy, Fast DDS), the env on Cyclone DDS:
+# odometry (the poses checked) and scans in, /drive and /initialpose out.
+@pytest.mark.parametrize("bridge_t", ["dds", "rclpy"], ids=["dds", "cross_vendor"])
+def test_env_on_sim_ros_drives_resets_and_detects_collisions(request, bridge_t, dds_env, tmp_path):
     from f1exp.config import compose
     from f1exp.envs.factory import build_env
 
+    need_rclpy(request, bridge_t)
     bridge = launch(
-        "f1exp.ros.bridge", dds_env, f"ros.bridge.rate={RATE}", f"hydra.run.dir={tmp_path}"
+        "f1exp.ros.bridge",
+        dds_env,
+        bridge_t,
+        f"ros.bridge.rate={RATE}",
+        f"hydra.run.dir={tmp_path}",
     )
     try:
         cfg = compose(
