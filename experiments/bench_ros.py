@@ -1,13 +1,19 @@
-"""Scan-to-drive latency of the ROS 2 driver node over Cyclone DDS (loopback), per policy.
+"""Scan-to-drive latency of the ROS 2 driver node over loopback, per transport and policy.
 
-Starts `python -m f1exp.ros.drive agent=...` as its own process, publishes LaserScans (1080 beams,
-a noisy corridor) at --hz, and times each one until the /drive command that answers it (the node
-copies the scan's stamp into the command's header). Both times are taken in this process, so
-the figure includes serialisation, DDS delivery both ways, preprocessing and the policy.
-agent=dreamer uses an untrained agent of the configured size (same compute as a trained one),
-saved as a temporary checkpoint; "echo" is a node that answers at once (the transport's floor).
+Starts `python -m f1exp.ros.drive agent=... ros.transport=...` as its own process, publishes
+LaserScans (1080 beams, a noisy corridor) at --hz from a peer on the same transport, and times
+each one until the /drive command that answers it (the node copies the scan's stamp into the
+command's header). Both times are taken in this process, so the figure includes serialisation,
+delivery both ways, preprocessing and the policy. Transports: dds (Cyclone DDS, no ROS) and
+rclpy (ROS 2 Jazzy's rclpy on Fast DDS, the `ros` group), both held to UDP on loopback
+(f1exp.ros.loopback). agent=dreamer uses an untrained agent of the configured size (same
+compute as a trained one), saved as a temporary checkpoint; "echo" is a node that answers at
+once (the transport's floor). Each (transport, agent) runs --repeats times, interleaved; the
+table gives the median over runs of each run's p50 / p99 / max, and what the policy adds to the
+echo node's figures on the same transport.
 
-    uv run python experiments/bench_ros.py [--scans 1000] [--hz 40] [--agents ftg dreamer]
+    uv run python experiments/bench_ros.py [--scans 1000] [--hz 40] [--repeats 3]
+        [--transports dds rclpy] [--agents echo ftg dreamer] [overrides ...]
 """
 
 from __future__ import annotations
@@ -25,19 +31,16 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-LOOPBACK_URI = (
-    "<CycloneDDS><Domain><General><Interfaces>"
-    '<NetworkInterface address="127.0.0.1" multicast="true"/>'
-    "</Interfaces></General></Domain></CycloneDDS>"
-)
+sys.path.insert(0, str(REPO / "experiments"))
+from machine import cpu_model  # noqa: E402
+
 WARMUP = 50  # scans not counted (first-call allocations, discovery settling)
 # The transport's floor: a node that answers each scan at once with an empty command.
 ECHO_NODE = """
-import os
-from f1exp.ros.dds_transport import DdsTransport
+import os, sys
 from f1exp.ros.settings import QosProfile
-from f1exp.ros.transport import StopOnSignal, spin
-t = DdsTransport(int(os.environ["ROS_DOMAIN_ID"]))
+from f1exp.ros.transport import StopOnSignal, make_transport, spin
+t = make_transport(sys.argv[1], "f1exp_echo", int(os.environ["ROS_DOMAIN_ID"]))
 m = t.msgs
 pub = t.publisher("/drive", m.AckermannDriveStamped, QosProfile("reliable", 10, "volatile"))
 answer = lambda s: pub(m.AckermannDriveStamped(header=s.header))
@@ -67,19 +70,25 @@ def dreamer_checkpoint(folder: Path, overrides: list[str]) -> Path:
 
 
 def measure(
-    agent: str, scans: int, hz: float, overrides: list[str], folder: Path
+    transport: str,
+    agent: str,
+    scans: int,
+    hz: float,
+    overrides: list[str],
+    folder: Path,
+    checkpoint: Path | None,
 ) -> tuple[np.ndarray, int]:
-    from f1exp.ros.dds_transport import DdsTransport
     from f1exp.ros.settings import QosProfile
+    from f1exp.ros.transport import make_transport
 
-    cmd = [sys.executable, "-m", "f1exp.ros.drive", f"agent={agent}", "ros.transport=dds"]
-    cmd += [f"hydra.run.dir={folder / agent}", *overrides]
+    cmd = [sys.executable, "-m", "f1exp.ros.drive", f"agent={agent}"]
+    cmd += [f"ros.transport={transport}", f"hydra.run.dir={folder / agent}", *overrides]
     if agent == "echo":
-        cmd = [sys.executable, "-c", ECHO_NODE]
+        cmd = [sys.executable, "-c", ECHO_NODE, transport]
     elif agent == "dreamer":
-        cmd.append(f"checkpoint={dreamer_checkpoint(folder, overrides)}")
+        cmd.append(f"checkpoint={checkpoint}")
     proc = subprocess.Popen(cmd, env=os.environ, stdout=subprocess.DEVNULL)
-    t = DdsTransport(int(os.environ["ROS_DOMAIN_ID"]))
+    t = make_transport(transport, "f1exp_bench", int(os.environ["ROS_DOMAIN_ID"]))
     m = t.msgs
     reliable = QosProfile("reliable", 10, "volatile")
     publish = t.publisher("/scan", m.LaserScan, reliable)
@@ -148,36 +157,67 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scans", type=int, default=1000)
     parser.add_argument("--hz", type=float, default=40.0, help="scan rate (Hokuyo UST-10LX: 40)")
+    parser.add_argument("--repeats", type=int, default=3, help="runs per transport and agent")
+    parser.add_argument("--transports", nargs="+", default=["dds", "rclpy"])
     parser.add_argument(
-        "--agents", nargs="+", default=["echo", "ftg", "dreamer"], help="echo: DDS alone"
+        "--agents", nargs="+", default=["echo", "ftg", "dreamer"], help="echo: transport alone"
     )
     parser.add_argument("overrides", nargs="*", help="config overrides, e.g. model=size1m")
     args = parser.parse_args()
-    os.environ.setdefault("CYCLONEDDS_URI", LOOPBACK_URI)
+    from f1exp.ros.loopback import loopback_env
+
+    tmp = tempfile.TemporaryDirectory()
+    for key, value in loopback_env(Path(tmp.name)).items():
+        os.environ.setdefault(key, value)
     os.environ.setdefault("ROS_DOMAIN_ID", str(random.SystemRandom().randint(1, 200)))
     os.environ.setdefault("F1EXP_ROOT", str(REPO))
     overrides = ["~track", "~sim", *args.overrides]
     agents = list(args.agents)
+    checkpoint = None
     if "dreamer" in agents:
         try:
-            import f1exp.dreamer  # noqa: F401
+            checkpoint = dreamer_checkpoint(Path(tmp.name), overrides)
         except ImportError as e:
             print(f"agent=dreamer skipped: f1exp.dreamer does not import ({e})")
             agents.remove("dreamer")
-    rows = []
+    runs: dict[tuple[str, str], list[tuple[float, float, float, int, int]]] = {}
     load_before = os.getloadavg()[0]
-    with tempfile.TemporaryDirectory() as tmp:
-        for agent in agents:
-            values, lost = measure(agent, args.scans, args.hz, overrides, Path(tmp))
-            p50, p99 = np.percentile(values, [50, 99]) * 1e3
-            rows.append((agent, len(values), lost, p50, p99, values.max() * 1e3))
+    for _ in range(args.repeats):  # interleaved, so slow phases of a shared machine spread out
+        for transport in args.transports:
+            for agent in agents:
+                values, lost = measure(
+                    transport, agent, args.scans, args.hz, overrides, Path(tmp.name), checkpoint
+                )
+                p50, p99 = np.percentile(values, [50, 99]) * 1e3
+                runs.setdefault((transport, agent), []).append(
+                    (p50, p99, values.max() * 1e3, len(values), lost)
+                )
+    tmp.cleanup()
     print(
-        f"\nscan -> /drive latency over DDS loopback, {args.hz:g} Hz, {os.cpu_count()} CPUs, "
-        f"load average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after"
+        f"\nscan -> /drive latency over loopback, {args.hz:g} Hz, 1080 beams, {cpu_model()}, "
+        f"{os.cpu_count()} CPUs, load average {load_before:.1f} before, "
+        f"{os.getloadavg()[0]:.1f} after; median of {args.repeats} runs "
+        f"(each: p50 / p99 / max of {args.scans - WARMUP} scans)"
     )
-    print(f"{'agent':<8} {'scans':>6} {'lost':>5} {'p50 ms':>8} {'p99 ms':>8} {'max ms':>8}")
-    for agent, n, lost, p50, p99, worst in rows:
-        print(f"{agent:<8} {n:>6} {lost:>5} {p50:>8.2f} {p99:>8.2f} {worst:>8.2f}")
+    print(
+        f"{'transport':<10} {'agent':<8} {'scans':>6} {'lost':>5} {'p50 ms':>8} {'p99 ms':>8} "
+        f"{'max ms':>8} {'+p50 ms':>8} {'+p99 ms':>8}  p99 of each run"
+    )
+    for (transport, agent), rows in runs.items():
+        p50, p99, worst = (float(np.median([r[i] for r in rows])) for i in range(3))
+        n, lost = sum(r[3] for r in rows), sum(r[4] for r in rows)
+        echo = runs.get((transport, "echo"))
+        added = ["", ""]
+        if echo and agent != "echo":
+            added = [
+                f"{v - float(np.median([r[i] for r in echo])):8.2f}"
+                for i, v in ((0, p50), (1, p99))
+            ]
+        each = " ".join(f"{r[1]:.2f}" for r in rows)
+        print(
+            f"{transport:<10} {agent:<8} {n:>6} {lost:>5} {p50:>8.2f} {p99:>8.2f} {worst:>8.2f} "
+            f"{added[0]:>8} {added[1]:>8}  {each}"
+        )
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ policy:                 # what f1exp-eval and f1exp-drive drive with: the checkp
   _target_: f1exp.dreamer.policy.DreamerPolicy.from_checkpoint
   _partial_: true
   path: ${checkpoint}
+  frozen: true          # the per-scan half as a frozen TorchScript graph (same numbers, faster); false: eager
 replay:
   capacity: 1000000     # stored env steps over all env streams (oldest dropped first)
   batch: 16             # sequences per update
