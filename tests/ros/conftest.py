@@ -152,6 +152,7 @@ class Peer:
         self.publish_scan = t.publisher("/scan", m.LaserScan, publish)
         self.publish_odom = t.publisher("/ego_racecar/odom", m.Odometry, publish)
         self.publish_reset = t.publisher("/f1exp/reset", m.Empty, settings.event)
+        self.publish_clock = t.publisher("/clock", m.Clock, publish)
         self.drives: list[tuple[float, object]] = []
         t.subscribe("/drive", m.AckermannDriveStamped, self._on_drive, listen)
 

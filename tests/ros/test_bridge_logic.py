@@ -110,3 +110,22 @@ def test_node_over_the_bridge_drives_exactly_like_the_policy_in_the_env(cfg, mem
     bridge.backend.close()
     np.testing.assert_allclose(np.array(poses), np.array(expected), rtol=0, atol=1e-9)
     assert np.ptp(np.array(poses)[:, 0]) > 5.0  # and the car did go somewhere
+
+
+def test_bridge_publishes_clock_with_the_scan_stamps_when_asked(memory_transport):
+    from f1exp.ros.convert import seconds
+
+    cfg = compose([*OVERRIDES, "ros.bridge.clock=true"])
+    b = build_bridge(cfg, memory_transport)
+    try:
+        for _ in range(3):
+            b.step()
+    finally:
+        b.backend.close()
+    clocks = [seconds(c.clock) for c in memory_transport.published["/clock"]]
+    scans = [seconds(s.header.stamp) for s in memory_transport.published["/scan"]]
+    assert clocks == scans and len(clocks) == 4  # the reset's scan, then one per step
+    assert np.diff(clocks) == pytest.approx([b.backend.control_dt] * 3, abs=1e-6)
+    b2 = build_bridge(compose(OVERRIDES), type(memory_transport)())
+    b2.backend.close()
+    assert "/clock" not in b2.transport.published  # off by default (f1tenth_gym_ros has none)

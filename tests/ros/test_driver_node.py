@@ -29,9 +29,14 @@ def corridor(n=1080, fov=4.7, half_width=1.0):
 
 
 @pytest.fixture
-def driver(pair, dds_env, peer, tmp_path):
+def driver_args():
+    return []
+
+
+@pytest.fixture
+def driver(pair, dds_env, peer, tmp_path, driver_args):
     cmd = [sys.executable, "-m", "f1exp.ros.drive", "agent=ftg", "~track", "~sim"]
-    cmd += [f"hydra.run.dir={tmp_path}", f"ros.transport={pair[0]}"]
+    cmd += [f"hydra.run.dir={tmp_path}", f"ros.transport={pair[0]}", *driver_args]
     proc = subprocess.Popen(
         cmd, env=dds_env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     )
@@ -104,3 +109,35 @@ def test_bad_scans_never_crash_the_node_nor_give_nan(pair, driver, peer):
     assert "720 beams" in out and "resampling by angle" in out
     assert "refusing scans of 0 beams" in out
     assert out.count("every nan rad") == 1  # one line per change, not per scan
+
+
+@pytest.mark.parametrize("driver_args", [["ros.use_sim_time=true"]])
+def test_use_sim_time_stamps_from_clock(driver, peer, driver_args):
+    """With use_sim_time the node's own stamps (its watchdog stops) follow /clock, as a ROS 2
+    node's do; commands answering a scan keep the scan's stamp."""
+    from f1exp.ros.convert import seconds, time_msg
+
+    def stop_stamps(since):
+        return [seconds(d.header.stamp) for t, d in peer.drives if t > since]
+
+    # Before any /clock, sim time is 0 (ROS 2's rule), far from the wall clock's ~1.8e9 s.
+    start = peer.time.monotonic()
+    peer.spin_for(0.1)
+    assert max(stop_stamps(0.0)) < 1.0
+    sim = 1000.0
+    while (waited := peer.time.monotonic() - start) < 5.0 and not any(
+        s >= sim for s in stop_stamps(0.0)
+    ):
+        sim += 0.01
+        peer.publish_clock(peer.msgs.Clock(clock=time_msg(peer.msgs, sim)))
+        peer.spin_for(0.01)
+    assert waited < 5.0, "no stamp ever followed /clock"
+    sent = peer.time.monotonic()
+    for _ in range(20):
+        sim += 0.01
+        peer.publish_clock(peer.msgs.Clock(clock=time_msg(peer.msgs, sim)))
+        peer.spin_for(0.01)
+    late = stop_stamps(sent + 0.05)
+    assert late and all(999.0 < s <= sim + 1e-6 for s in late)
+    stream(peer, [corridor()] * 3)  # a scan stamped 0: its command says 0, not the clock
+    assert any(seconds(d.header.stamp) == 0.0 and d.drive.speed > 0 for _, d in peer.drives)

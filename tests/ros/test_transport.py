@@ -52,15 +52,45 @@ def test_ros_topic_names_map_onto_dds_topics():
             dds_topic_name(bad)
 
 
-def test_auto_picks_dds_without_ros2_and_rclpy_fails_clearly(dds_env):
+def test_auto_picks_rclpy_where_it_imports_else_dds(dds_env):
+    import importlib.util
+
     t = make_transport("auto", "test", ros_domain_id())
-    assert type(t).__name__ == "DdsTransport" and t.domain_id == int(os.environ["ROS_DOMAIN_ID"])
-    t.close()
     try:
-        import rclpy  # noqa: F401
-    except ImportError:
-        with pytest.raises(RuntimeError, match="source /opt/ros"):
-            make_transport("rclpy", "test", 0)
+        assert t.domain_id == int(os.environ["ROS_DOMAIN_ID"])
+        if importlib.util.find_spec("rclpy") is not None:
+            assert type(t).__name__ == "RclpyTransport"
+            assert t.msgs.AckermannDriveStamped.__module__.startswith("ackermann_msgs.msg")
+        else:
+            assert type(t).__name__ == "DdsTransport"
+            with pytest.raises(RuntimeError, match="group ros"):
+                make_transport("rclpy", "test", 0)
+    finally:
+        t.close()
+
+
+def test_built_ackermann_msgs_serialise_like_the_dds_types(rclpy_transport_ready):
+    """rclpy's ackermann_msgs (built from its .msg files) and its other messages write the same
+    CDR bytes as the Cyclone DDS types (themselves checked against rosbags in
+    test_cdr_parity.py): the same layout on the wire."""
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from f1exp.ros import dds_msgs
+    from f1exp.ros.rclpy_transport import RclpyTransport
+
+    def drive(m):
+        header = m.Header(stamp=m.Time(sec=3, nanosec=7), frame_id="ego_racecar/base_link")
+        command = m.AckermannDrive(steering_angle=0.25, speed=1.5, acceleration=0.5, jerk=-2.0)
+        return m.AckermannDriveStamped(header=header, drive=command)
+
+    def clock(m):
+        return m.Clock(clock=m.Time(sec=12, nanosec=345))
+
+    r = RclpyTransport.msgs
+    for build in (drive, clock):
+        wire = serialize_message(build(r))
+        assert wire == build(dds_msgs).serialize(use_version_2=False)
+        assert deserialize_message(wire, type(build(r))) == build(r)
 
 
 def test_dds_delivers_within_a_domain_and_not_across(dds_env):
