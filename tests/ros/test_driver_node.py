@@ -52,11 +52,14 @@ def driver(pair, dds_env, peer, tmp_path, driver_args):
         print(out)
 
 
-def stream(peer, ranges_list, speed=2.0, **kw):
+def stream(peer, ranges_list, speed=2.0, **kw) -> float:
+    """Publish odometry and a scan every SCAN_DT; returns when the last scan was sent."""
     for ranges in ranges_list:
         peer.publish_odom(peer.odom(speed))
         peer.publish_scan(peer.scan(ranges, **kw))
+        sent = peer.time.monotonic()
         peer.spin_for(SCAN_DT)
+    return sent
 
 
 def commands(peer, since=0.0):
@@ -65,8 +68,7 @@ def commands(peer, since=0.0):
 
 def test_drives_then_watchdog_stops_when_scans_stop(driver, peer):
     assert all(speed == 0.0 for _, _, speed in commands(peer))  # stopped until a scan
-    stream(peer, [corridor()] * 40)
-    last_scan = peer.time.monotonic() - SCAN_DT
+    last_scan = stream(peer, [corridor()] * 40)
     moving = [c for c in commands(peer) if c[2] > 0]
     assert len(moving) >= 30  # one command per scan (a few may still be in flight)
     assert all(abs(steer) < 0.05 for _, steer, _ in moving)  # straight down the corridor
