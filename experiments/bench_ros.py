@@ -38,6 +38,8 @@ WARMUP = 50  # scans not counted (first-call allocations, discovery settling)
 # The transport's floor: a node that answers each scan at once with an empty command.
 ECHO_NODE = """
 import os, sys
+if sys.argv[2] != "none":
+    os.setpriority(os.PRIO_PROCESS, 0, int(sys.argv[2]))
 from f1exp.ros.settings import QosProfile
 from f1exp.ros.transport import StopOnSignal, make_transport, spin
 t = make_transport(sys.argv[1], "f1exp_echo", int(os.environ["ROS_DOMAIN_ID"]))
@@ -77,14 +79,16 @@ def measure(
     overrides: list[str],
     folder: Path,
     checkpoint: Path | None,
+    nice: int | None,
 ) -> tuple[np.ndarray, int]:
     from f1exp.ros.settings import QosProfile
     from f1exp.ros.transport import make_transport
 
     cmd = [sys.executable, "-m", "f1exp.ros.drive", f"agent={agent}"]
     cmd += [f"ros.transport={transport}", f"hydra.run.dir={folder / agent}", *overrides]
+    cmd.append(f"ros.driver.nice={'null' if nice is None else nice}")
     if agent == "echo":
-        cmd = [sys.executable, "-c", ECHO_NODE, transport]
+        cmd = [sys.executable, "-c", ECHO_NODE, transport, str(nice).lower()]
     elif agent == "dreamer":
         cmd.append(f"checkpoint={checkpoint}")
     proc = subprocess.Popen(cmd, env=os.environ, stdout=subprocess.DEVNULL)
@@ -162,8 +166,16 @@ def main() -> None:
     parser.add_argument(
         "--agents", nargs="+", default=["echo", "ftg", "dreamer"], help="echo: transport alone"
     )
+    parser.add_argument(
+        "--nice",
+        type=int,
+        default=None,
+        help="priority of every process of the run, nodes and this one (ros.driver.nice)",
+    )
     parser.add_argument("overrides", nargs="*", help="config overrides, e.g. model=size1m")
     args = parser.parse_args()
+    if args.nice is not None:
+        os.setpriority(os.PRIO_PROCESS, 0, args.nice)
     from f1exp.ros.loopback import loopback_env
 
     tmp = tempfile.TemporaryDirectory()
@@ -186,7 +198,14 @@ def main() -> None:
         for transport in args.transports:
             for agent in agents:
                 values, lost = measure(
-                    transport, agent, args.scans, args.hz, overrides, Path(tmp.name), checkpoint
+                    transport,
+                    agent,
+                    args.scans,
+                    args.hz,
+                    overrides,
+                    Path(tmp.name),
+                    checkpoint,
+                    args.nice,
                 )
                 p50, p99 = np.percentile(values, [50, 99]) * 1e3
                 runs.setdefault((transport, agent), []).append(
@@ -195,7 +214,7 @@ def main() -> None:
     tmp.cleanup()
     print(
         f"\nscan -> /drive latency over loopback, {args.hz:g} Hz, 1080 beams, {cpu_model()}, "
-        f"{os.cpu_count()} CPUs, load average {load_before:.1f} before, "
+        f"{os.cpu_count()} CPUs, nice {args.nice}, load average {load_before:.1f} before, "
         f"{os.getloadavg()[0]:.1f} after; median of {args.repeats} runs "
         f"(each: p50 / p99 / max of {args.scans - WARMUP} scans)"
     )

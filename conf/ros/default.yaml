@@ -33,6 +33,10 @@ driver:
   # torch threads of a neural policy (null: torch's default). One thread is the fastest for a
   # batch-1 policy step here and leaves the other cores to DDS and the LiDAR driver.
   torch_threads: 1
+  # Scheduling priority of the node's process (null: inherit). Negative = more CPU priority
+  # (needs root or CAP_SYS_NICE): on a loaded computer the scan-to-command path is then rarely
+  # preempted, which is what bounds its p99 latency; e.g. -10 on the car.
+  nice: null
 bridge:
   node_name: f1exp_sim_bridge
   rate: 1.0                # sim seconds per wall second (> 1: faster than real time)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import gc
 import logging
 import math
+import os
 from collections.abc import Callable
 
 import hydra
@@ -64,8 +65,24 @@ def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = 
     )
 
 
+def set_priority(nice) -> None:
+    """ros.driver.nice: the process's scheduling priority (null: leave it)."""
+    if nice is None:
+        return
+    if not isinstance(nice, int) or not -20 <= nice <= 19:
+        raise ValueError(f"ros.driver.nice must be null or an integer in [-20, 19], got {nice!r}")
+    try:
+        os.setpriority(os.PRIO_PROCESS, 0, nice)
+    except PermissionError:
+        raise PermissionError(
+            f"ros.driver.nice={nice}: raising priority needs root or CAP_SYS_NICE "
+            "(or use ros.driver.nice=null)"
+        ) from None
+
+
 def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -> None:
     """Drive until `should_stop()` (default: SIGINT or SIGTERM)."""
+    set_priority(cfg.ros.driver.nice)
     settings = ros_settings(cfg.ros)
     transport = make_transport(
         settings.transport, str(cfg.ros.driver.node_name), settings.domain_id, settings.use_sim_time

@@ -224,3 +224,21 @@ def test_any_laserscan_gives_a_finite_command_or_none(rig, memory_transport, exa
         assert math.isfinite(drive.steering_angle) and math.isfinite(drive.speed)
 
     check()
+
+
+def test_driver_priority_is_set_or_refused_naming_the_key():
+    import os
+    import subprocess
+    import sys
+
+    from f1exp.ros.drive import set_priority
+
+    for bad in ("high", 25, 1.5):
+        with pytest.raises(ValueError, match="ros.driver.nice"):
+            set_priority(bad)
+    # In a child: a lower priority (higher nice) needs no privilege and is what the OS reports.
+    target = min(os.getpriority(os.PRIO_PROCESS, 0) + 2, 19)
+    code = f"import os; from f1exp.ros.drive import set_priority; set_priority({target}); "
+    code += "print(os.getpriority(os.PRIO_PROCESS, 0))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == str(target)
