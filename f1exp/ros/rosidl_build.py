@@ -24,15 +24,16 @@ from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parent / "interfaces" / "ackermann_msgs"
 PACKAGE = "ackermann_msgs"
-# The C libraries rclpy's Python module needs, in dependency order. rosidl_typesupport_c finds
-# the middleware's type support by library name at run time; a library already loaded under
-# that name is the one it gets, so loading them first needs no LD_LIBRARY_PATH.
+# The C libraries rclpy's Python module needs, in dependency order, with whether each must exist
+# (a ROS installation without Fast DDS builds no fastrtps type support). rosidl_typesupport_c
+# finds the middleware's type support by library name at run time; a library already loaded
+# under that name is the one it gets, so loading them first needs no LD_LIBRARY_PATH.
 RUNTIME_LIBRARIES = (
-    "rosidl_generator_c",
-    "rosidl_typesupport_fastrtps_c",
-    "rosidl_typesupport_introspection_c",
-    "rosidl_typesupport_c",
-    "rosidl_generator_py",
+    ("rosidl_generator_c", True),
+    ("rosidl_typesupport_fastrtps_c", False),
+    ("rosidl_typesupport_introspection_c", False),
+    ("rosidl_typesupport_c", True),
+    ("rosidl_generator_py", True),
 )
 BUILD_TIMEOUT_S = 600
 
@@ -162,10 +163,13 @@ def load_ackermann_msgs():
     except ImportError:
         pass
     install = built_package()
-    for name in RUNTIME_LIBRARIES:
-        ctypes.CDLL(str(install / "lib" / f"lib{PACKAGE}__{name}.so"), mode=ctypes.RTLD_GLOBAL)
-    (site,) = (install / "lib").glob("python3*/site-packages")
-    sys.path.insert(0, str(site))
+    for name, required in RUNTIME_LIBRARIES:
+        library = install / "lib" / f"lib{PACKAGE}__{name}.so"
+        if required or library.exists():
+            ctypes.CDLL(str(library), mode=ctypes.RTLD_GLOBAL)
+    # lib/python3.X/site-packages (or dist-packages, as Debian's Python lays it out)
+    (init,) = install.glob(f"lib*/python3*/*-packages/{PACKAGE}/__init__.py")
+    sys.path.insert(0, str(init.parent.parent))
     return importlib.import_module(f"{PACKAGE}.msg")
 
 
