@@ -12,8 +12,10 @@ once (the transport's floor). Each (transport, agent) runs --repeats times, inte
 table gives the median over runs of each run's p50 / p99 / max, and what the policy adds to the
 echo node's figures on the same transport.
 
-    uv run python experiments/bench_ros.py [--scans 1000] [--hz 40] [--repeats 3]
-        [--transports dds rclpy] [--agents echo ftg dreamer] [overrides ...]
+    uv run python experiments/bench_ros.py [overrides ...] [--scans 1000] [--hz 40]
+        [--repeats 3] [--transports dds rclpy] [--agents echo ftg dreamer] [--nice N]
+
+Config overrides (e.g. agent.policy.frozen=false) go first: --agents takes every word after it.
 """
 
 from __future__ import annotations
