@@ -27,6 +27,8 @@ def cores() -> int:
 
 # ${f1exp_cores:} in the config (conf/hydra/launcher/joblib.yaml)
 OmegaConf.register_new_resolver("f1exp_cores", cores, replace=True)
+# ${f1exp_repo:}: the checkout's root, to find data beside it (conf/track/circuit.yaml)
+OmegaConf.register_new_resolver("f1exp_repo", lambda: str(REPO_ROOT), replace=True)
 # conf/hydra/launcher/joblib.yaml replaces the plugin's defaults under the plugin's own name (so
 # `hydra/launcher=joblib` is ours); Hydra checks it against the plugin's schema, which is what
 # we want, and warns that this matching by name is deprecated: in every process that composes.

@@ -17,7 +17,7 @@ FLOORS = [
     ["evaluation"],
     ["training"],
     ["ros"],
-    ["train", "evaluate", "__init__"],
+    ["train", "evaluate", "leaderboard", "__init__"],
 ]
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
 

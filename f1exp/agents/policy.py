@@ -18,7 +18,14 @@ class Policy(ABC):
 
     `obs` is the env's observation dict (see RaceEnv). Recurrent policies keep their state between
     calls and forget it on `reset()`; stateless ones may ignore it.
+
+    A policy that follows a path on a map sets `uses_pose = True`: its callers then add
+    `obs["pose"]`, [x, y, yaw] of base_link (the rear-axle centre) in the track's frame (m, rad),
+    by `with_pose`: f1exp-eval from the env's info["pose"], the ROS node from odometry. Every
+    other policy sees exactly the env's observation.
     """
+
+    uses_pose: bool = False
 
     @abstractmethod
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
@@ -45,3 +52,18 @@ class PolicyContext:
     env: DictConfig  # the env settings it drives under (a checkpoint checks its own against them)
     device: str = "cpu"  # torch device, for learned policies
     rng: np.random.Generator | None = None  # for stochastic policies; shared when given
+
+
+POSE = "pose"  # the observation key a pose-reading policy gets
+
+
+def with_pose(policy: Policy, obs: dict[str, np.ndarray], pose) -> dict[str, np.ndarray]:
+    """`obs` as `policy` reads it: with obs["pose"] = pose ([x, y, yaw]) if it uses the pose."""
+    if not policy.uses_pose:
+        return obs
+    if pose is None:
+        raise ValueError(
+            f"{type(policy).__name__} follows a path on the map and needs the car's pose "
+            "[x, y, yaw], which this caller does not have"
+        )
+    return {**obs, POSE: np.asarray(pose, dtype=np.float64)}

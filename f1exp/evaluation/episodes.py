@@ -3,7 +3,8 @@
 In a vector env, env i runs its episodes back to back with its own policy (policies keep
 per-episode state, so one instance per env); the vector env must use next-step autoreset
 (f1exp.envs.vector): the step after an episode's last one returns the next episode's first
-observation and ignores the action.
+observation and ignores the action. A policy that reads the pose (Policy.uses_pose) gets the
+env's info["pose"] with each observation.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from f1exp.agents.policy import Policy
+from f1exp.agents.policy import Policy, with_pose
 from f1exp.envs.vector import VECTOR_INFO_KEYS as KEYS  # what a vector env passes on
 from f1exp.evaluation.record import EpisodeResult, episode_record
 
@@ -23,7 +24,9 @@ def run_episode(env, policy: Policy, seed: int | None = None) -> EpisodeResult:
     infos, total = [info], 0.0
     terminated = truncated = False
     while not (terminated or truncated):
-        obs, reward, terminated, truncated, info = env.step(policy.act(obs))
+        obs, reward, terminated, truncated, info = env.step(
+            policy.act(with_pose(policy, obs, info["pose"]))
+        )
         infos.append(info)
         total += float(reward)
     return episode_record(infos, total)
@@ -52,7 +55,9 @@ def run_vector_episodes(
     while any(len(r) < episodes_per_env for r in results):
         actions = np.stack(
             [
-                policies[i].act({k: v[i] for k, v in obs.items()})
+                policies[i].act(
+                    with_pose(policies[i], {k: v[i] for k, v in obs.items()}, infos["pose"][i])
+                )
                 if len(results[i]) < episodes_per_env and not restarting[i]
                 else idle
                 for i in range(n)

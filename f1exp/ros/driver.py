@@ -5,8 +5,11 @@ Independent of the middleware: it reads messages by attribute and publishes thro
 (ScanMatcher), build the observation exactly as the env does (`build_observation`, which runs
 `preprocess_scan`), ask the policy, scale its action as the env does (`ActionScaler`), clamp to
 the car's limits and publish. A recurrent policy keeps its state across scans; a message on the
-reset topic or on /initialpose resets it. The watchdog (`tick`, called periodically) publishes
-speed 0 while no usable scan came for more than `watchdog_timeout` seconds, or before the first.
+reset topic or on /initialpose resets it. A policy that follows a path on the map
+(Policy.uses_pose) gets the pose of the latest odometry message (map -> base_link, the frame of
+the track's files); until one came, the node publishes speed 0. The watchdog (`tick`, called
+periodically) publishes speed 0 while no usable scan came for more than `watchdog_timeout`
+seconds, or before the first.
 """
 
 from __future__ import annotations
@@ -19,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from f1exp.agents.policy import Policy
+from f1exp.agents.policy import Policy, with_pose
 from f1exp.envs.actions import ActionScaler
-from f1exp.ros.convert import time_msg
+from f1exp.ros.convert import time_msg, yaw_of
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.ros.settings import RosSettings
 from f1exp.ros.transport import Transport
@@ -86,6 +89,8 @@ class DriverNode:
         self.last_scan_time: float | None = None
         self.stopped = True  # until the first usable scan
         self.speed = 0.0
+        self.pose: np.ndarray | None = None  # [x, y, yaw] of base_link from odometry
+        self._told_pose = False  # the wait for a first pose is logged once
         self.scans = 0
         self._forget()
 
@@ -125,7 +130,13 @@ class DriverNode:
         )
         # The env's rule (ActionScaler.clean): non-finite components replaced, then clipped; the
         # command and the next observation's prev_action see the same clean action.
-        a0, a1, _ = self.actions.clean(self.policy.act(obs))
+        if self.policy.uses_pose and self.pose is None:
+            if not self._told_pose:
+                log.warning("%s needs odometry's pose: speed 0 until it comes", type(self.policy))
+                self._told_pose = True
+            self.publish(self.steer, 0.0, msg.header.stamp)
+            return
+        a0, a1, _ = self.actions.clean(self.policy.act(with_pose(self.policy, obs, self.pose)))
         steer, speed = self.actions.command(a0, a1)
         self.prev_action = np.array([a0, a1], dtype=np.float32)
         self.scans += 1
@@ -137,6 +148,10 @@ class DriverNode:
         v = float(msg.twist.twist.linear.x)
         if math.isfinite(v):
             self.speed = v
+        p = msg.pose.pose
+        pose = np.array([p.position.x, p.position.y, yaw_of(p.orientation)])
+        if np.all(np.isfinite(pose)):
+            self.pose = pose
 
     def on_reset(self, _msg) -> None:
         log.info("reset: forgetting the policy's state")

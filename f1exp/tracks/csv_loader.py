@@ -8,6 +8,9 @@ The raw points are resampled to even spacing, smoothed with a periodic Gaussian 
 centerlines are hand-drawn or surveyed and carry kinks far tighter than the road), resampled
 again and handed to `Track`, whose walls are trimmed where a corner is tighter than the
 half-width. Every failure is a TrackError naming the file and, where it applies, the line.
+
+A raceline file beside the centerline (`<Name>_raceline.csv` next to `<Name>_centerline.csv`,
+see tracks/raceline.py) becomes `track.raceline` when `raceline` is true.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ import numpy as np
 
 from f1exp.tracks import geometry
 from f1exp.tracks.errors import TrackError
+from f1exp.tracks.raceline import Raceline, read_raceline
 from f1exp.tracks.track import Track
 
 COLUMNS = ("x_m", "y_m", "w_tr_right_m", "w_tr_left_m")
@@ -87,6 +91,13 @@ def read_centerline(path: str) -> tuple[np.ndarray, np.ndarray]:
     return np.array(rows, dtype=np.float64).reshape(-1, len(COLUMNS)), np.array(lines)
 
 
+def raceline_path(centerline_path: str | Path) -> Path:
+    """Where the raceline of a centerline file lies: `X_raceline.csv` beside `X_centerline.csv`
+    (a file not named `*_centerline.csv` gets `<stem>_raceline.csv`)."""
+    p = Path(centerline_path)
+    return p.with_name(p.stem.removesuffix("_centerline") + "_raceline.csv")
+
+
 def load_csv(
     path: str,
     scale: float = 1.0,
@@ -99,6 +110,7 @@ def load_csv(
     gap_share: float,
     min_half_width: float,
     project_window: float,
+    raceline: bool = True,
 ) -> Track:
     """A Track from a centerline CSV file (defaults in conf/track/csv.yaml).
 
@@ -110,6 +122,7 @@ def load_csv(
     min_points: fewest data rows accepted.
     max_vertices: most resampled vertices accepted (length / spacing).
     width_tolerance, gap_share, min_half_width, project_window: see Track.
+    raceline: load the raceline file beside it when there is one (scaled as the track).
     """
     # Under Hydra the working directory may be the run's output folder: a relative path means
     # the directory the program was started in (outside Hydra, the current one).
@@ -157,6 +170,11 @@ def load_csv(
     w_right = geometry.interp_closed(rows[:, 2] * scale, row)
     w_left = geometry.interp_closed(rows[:, 3] * scale, row)
     name = Path(path).stem.removesuffix("_centerline")
+    line_file = raceline_path(path)
+    racing: Raceline | None = None
+    if raceline and line_file.is_file():
+        racing = read_raceline(line_file)
+        racing = racing if scale == 1.0 else racing.scaled(scale)
     try:
         return Track(
             name,
@@ -167,6 +185,7 @@ def load_csv(
             gap_share,
             min_half_width,
             project_window,
+            raceline=racing,
         )
     except TrackError as err:
         line = None if err.index is None else int(lines[int(round(row[err.index])) % len(raw)])

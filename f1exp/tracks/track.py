@@ -39,6 +39,7 @@ class Track:
         normal) that one side of the road may take.
     min_half_width: the narrowest a side may become that way, m; narrower is a TrackError.
     project_window: arc length each side of a hint that `project(xy, hint=s)` searches, m.
+    raceline: the circuit's racing line (tracks.raceline.Raceline), or None where it has none.
     """
 
     def __init__(
@@ -51,8 +52,10 @@ class Track:
         gap_share: float,
         min_half_width: float,
         project_window: float,
+        raceline=None,
     ) -> None:
         self.name = name
+        self.raceline = raceline
         c = np.asarray(centerline, dtype=np.float64)
         if c.ndim != 2 or c.shape[1] != 2 or len(c) < 3:
             raise TrackError(f"centerline must be (N >= 3, 2), got shape {c.shape}", name)

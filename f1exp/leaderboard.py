@@ -1,0 +1,91 @@
+"""`f1exp-leaderboard agent=ftg|pure_pursuit|wall_follow|dreamer [checkpoint=PATH]
+[leaderboard.circuits=all|[A,B]] [sim=...]`: one driver on a set of real circuits.
+
+Writes leaderboard.md (one row per circuit: clean laps, fastest lap, its ratio to the
+raceline's lap time, collisions, progress, and the totals), leaderboard.csv, trajectories.png
+and results.json (provenance and every episode) to leaderboard.out or the run directory.
+Returns the median ratio to Hydra (inf without any lap). Its config is f1exp's with the preset
+experiments/leaderboard.yaml (leaderboard.*, track=circuit, the 8 m/s speed envelope, 1 episode
+of 2 laps per circuit), which main() chooses unless the command line names another preset.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import sys
+from pathlib import Path
+
+import hydra
+from omegaconf import DictConfig
+
+from f1exp.cli import entry_point
+from f1exp.config import CONF_DIR, set_search_root
+
+log = logging.getLogger(__name__)
+
+
+def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
+    from hydra.core.hydra_config import HydraConfig
+
+    from f1exp.agents.build import device_of
+    from f1exp.evaluation.leaderboard import run_leaderboard, totals
+    from f1exp.evaluation.leaderboard_report import (
+        csv_rows,
+        markdown,
+        save_grid_png,
+        write_csv,
+    )
+    from f1exp.evaluation.provenance import provenance
+
+    hydra_cfg = HydraConfig.get() if HydraConfig.initialized() else None
+    sim = hydra_cfg.runtime.choices.get("sim") if hydra_cfg else None
+    out = Path(cfg.leaderboard.out) if cfg.leaderboard.out is not None else run_dir
+    out.mkdir(parents=True, exist_ok=True)
+    device = device_of(cfg)
+    rows = run_leaderboard(cfg, device)
+    for r in rows:
+        log.info("%s: %d/%d laps, lap %s s, ratio %s", r.name, r.clean_laps, r.laps_wanted,
+                 r.lap_time, r.ratio)  # fmt: skip
+    title = f"{cfg.agent.name} on sim={sim or cfg.sim._target_}"
+    (out / "leaderboard.md").write_text(markdown(rows, title))
+    write_csv(rows, out / "leaderboard.csv")
+    save_grid_png(rows, out / "trajectories.png", title, int(cfg.leaderboard.grid_columns))
+    summary = totals(rows)
+    results = {
+        "provenance": provenance(cfg, sim, "leaderboard", device),
+        "summary": summary,
+        "circuits": [
+            {**row, "episodes": [e.to_json() for e in r.episodes]}
+            for row, r in zip(csv_rows(rows), rows, strict=True)
+        ],
+    }
+    (out / "results.json").write_text(json.dumps(results, indent=2))
+    log.info("totals: %s", summary)
+    log.info("wrote %s", out / "leaderboard.md")
+    return summary
+
+
+def _leaderboard(cfg: DictConfig, run_dir: Path) -> float:
+    median = leaderboard(cfg, run_dir)["median_ratio"]
+    return float("inf") if median is None else float(median)
+
+
+PRESET = "experiments=leaderboard"
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="config", version_base=None)
+def _main(cfg: DictConfig) -> float:
+    """The median ratio to the raceline, returned to Hydra (and its sweepers)."""
+    return entry_point("f1exp-leaderboard", _leaderboard)(cfg)
+
+
+def main() -> None:
+    set_search_root()
+    if not any(arg.lstrip("+").startswith("experiments=") for arg in sys.argv[1:]):
+        sys.argv.insert(1, PRESET)
+    _main()
+
+
+if __name__ == "__main__":
+    main()
