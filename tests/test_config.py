@@ -16,9 +16,12 @@ SPIELBERG = SHARED / "Spielberg_centerline.csv"
 # Options that need a value the user must give, or a partner option to make sense.
 EXTRA = {
     ("track", "csv"): [f"track.path={SPIELBERG}"],
+    ("track", "circuit"): ["track.name=Spielberg", f"track.folder={SHARED}"],
     ("encoder/decoder", "image"): ["encoder=cnn_polar"],
 }
-NEEDS_SHARED = {("track", "csv")}
+NEEDS_SHARED = {("track", "csv"), ("track", "circuit")}
+# Hand-written drivers: built from their config alone (dreamer needs a checkpoint).
+DRIVERS = ("ftg", "wall_follow", "pure_pursuit")
 # Nested groups merged into their parent's node are overridden with their package.
 OVERRIDE = {"track/geometry": "track/geometry@track"}
 
@@ -41,7 +44,7 @@ def space(cfg):
 @pytest.mark.parametrize(("group", "option"), list(options()))
 def test_option_composes_and_instantiates(group, option, tmp_path):
     if (group, option) in NEEDS_SHARED and not SHARED.is_dir():
-        pytest.skip(f"{SHARED} absent: the csv track option needs a real circuit file")
+        pytest.skip(f"{SHARED} absent: the {option} track option needs a real circuit file")
     key = OVERRIDE.get(group, group)
     cfg = compose([f"{key}={option}", *EXTRA.get((group, option), [])])
     top = group.split("/")[0]
@@ -56,10 +59,12 @@ def test_option_composes_and_instantiates(group, option, tmp_path):
         obs, info = env.reset(seed=0)
         assert env.observation_space.contains(obs)
         env.close()
-    elif top == "agent" and option == "ftg":
+    elif top == "agent" and option in DRIVERS:
         from f1exp.agents.build import build_policy
+        from f1exp.agents.policy import with_pose
 
-        action = build_policy(cfg, space(cfg)).act(space(cfg).sample())
+        policy = build_policy(cfg, space(cfg))
+        action = policy.act(with_pose(policy, space(cfg).sample(), [0.0, 0.0, 0.0]))
         assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
     elif top == "prefill":
         from f1exp.agents.build import make_policy, policy_context

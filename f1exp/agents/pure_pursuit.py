@@ -53,10 +53,14 @@ class PurePursuit(Policy):
     search_window: m of line each side of the last nearest point searched for the next one.
     understeer_gradient: rad of steering per m/s^2 of lateral acceleration that the car needs
         beyond the kinematic angle (0: a kinematic car).
+    latency: s from a command to its effect (control period, steering delay and rate): the
+        pursuit starts from the pose predicted that far ahead.
     lookahead_offset_gain: m of lookahead added per m of distance from the line.
-    rejoin_distance, rejoin_speed: farther than this (m) from the line, as after a start away
-        from it, the target speed is at most rejoin_speed (m/s), so that it joins the line
-        without overshooting into a wall the line runs close to.
+    join_distance, join_heading, leave_distance, rejoin_speed: until the car is within
+        join_distance (m) of the line and join_heading (rad) of its direction (after a start
+        away from it), and again once farther than leave_distance (m) from it, the target speed
+        is at most rejoin_speed (m/s): it joins the line without overshooting into a wall the
+        line runs close to.
     centerline: the speed profile on a centerline: Raceline.from_path's limits.
     """
 
@@ -76,8 +80,11 @@ class PurePursuit(Policy):
         speed_preview: float,
         search_window: float,
         understeer_gradient: float,
+        latency: float,
         lookahead_offset_gain: float,
-        rejoin_distance: float,
+        join_distance: float,
+        join_heading: float,
+        leave_distance: float,
         rejoin_speed: float,
         centerline: dict,
     ) -> None:
@@ -101,7 +108,8 @@ class PurePursuit(Policy):
         self.xy, self.s, self.length = line.xy, line.s, line.length
         self.wheelbase = lf + lr
         self.understeer = understeer_gradient
-        self.rejoin = (rejoin_distance, rejoin_speed)
+        self.latency = latency
+        self.rejoin = (join_distance, join_heading, leave_distance, rejoin_speed)
         self.offset_gain = lookahead_offset_gain
         self.lookahead = (lookahead_min, lookahead_gain, lookahead_max)
         self.speed_preview = speed_preview
@@ -112,9 +120,11 @@ class PurePursuit(Policy):
         # Points ahead of the nearest one that can hold the target (twice the longest reach).
         self.ahead = int(math.ceil(2.0 * lookahead_max / spacing)) + 2
         self._near: int | None = None
+        self._joined = False  # on the line: the rejoin speed cap is off
 
     def reset(self) -> None:
         self._near = None
+        self._joined = False
 
     def nearest(self, xy: np.ndarray) -> int:
         """Index of the line's point nearest to xy: near the last one found, or over the whole
@@ -129,6 +139,30 @@ class PurePursuit(Policy):
                 return self._near
         self._near = int(np.argmin(np.sum((self.xy - xy) ** 2, axis=1)))
         return self._near
+
+    def predict(self, pose: np.ndarray, speed: float, steering: float) -> np.ndarray:
+        """Where the rear axle will be after `latency` s on the kinematic bicycle's arc at the
+        present speed and steering: the pose a command sent now starts to act from."""
+        if self.latency == 0.0:
+            return pose
+        turn = speed * math.tan(steering) / self.wheelbase * self.latency
+        step, mid = speed * self.latency, pose[2] + 0.5 * turn
+        return np.array(
+            [pose[0] + step * math.cos(mid), pose[1] + step * math.sin(mid), pose[2] + turn]
+        )
+
+    def heading_error(self, pose: np.ndarray, near: int) -> float:
+        """The car's heading minus the line's direction at point `near`, in [-pi, pi)."""
+        d = self.xy[(near + 1) % len(self.xy)] - self.xy[near]
+        return (pose[2] - math.atan2(d[1], d[0]) + math.pi) % (2 * math.pi) - math.pi
+
+    def offset(self, xy: np.ndarray, near: int) -> float:
+        """Distance (m) from xy to the line: to the nearer of the two segments at point `near`."""
+        n = len(self.xy)
+        a = self.xy[[(near - 1) % n, near]]
+        d = self.xy[[near, (near + 1) % n]] - a
+        t = np.clip(np.einsum("ij,ij->i", xy - a, d) / np.einsum("ij,ij->i", d, d), 0.0, 1.0)
+        return float(np.min(np.hypot(*(a + t[:, None] * d - xy).T)))
 
     def target(self, xy: np.ndarray, near: int, ld: float) -> np.ndarray:
         """The first point of the line after `near` at distance ld from xy (on the segment where
@@ -150,11 +184,13 @@ class PurePursuit(Policy):
     def act(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         if POSE not in obs:
             raise ValueError("PurePursuit needs obs['pose'] = [x, y, yaw] (see Policy.uses_pose)")
-        pose = np.asarray(obs[POSE], dtype=np.float64)
         speed = max(0.0, float(obs["speed"][0]) * self.speed_scale)
+        steering = float(obs["steering"][0]) * self.actions.steer_max
+        pose = np.asarray(obs[POSE], dtype=np.float64)
+        pose = self.predict(pose, speed, steering)
         low, gain, high = self.lookahead
         near = self.nearest(pose[:2])
-        offset = math.dist(pose[:2], self.xy[near])
+        offset = self.offset(pose[:2], near)
         # Off the line, look farther: it joins at a shallow angle instead of overshooting.
         ld = min(max(low + gain * speed, low), high) + self.offset_gain * offset
         curvature = pursuit_curvature(pose, self.target(pose[:2], near, ld))
@@ -164,6 +200,11 @@ class PurePursuit(Policy):
         ref = float(
             np.interp(s, np.append(self.s, self.length), np.append(self.speeds, self.speeds[0]))
         )
-        if offset > self.rejoin[0]:
-            ref = min(ref, self.rejoin[1])
+        join_distance, join_heading, leave_distance, rejoin_speed = self.rejoin
+        if offset > leave_distance:
+            self._joined = False
+        elif offset <= join_distance and abs(self.heading_error(pose, near)) <= join_heading:
+            self._joined = True
+        if not self._joined:
+            ref = min(ref, rejoin_speed)
         return self.actions.to_action(steer, ref)

@@ -33,10 +33,13 @@ def test_real_circuit_has_valid_walls(circuits_dir, make_track, check, name):
     raw = read_raw(path)
     c, left, right = track.centerline, track.left_wall, track.right_wall
     assert track.name == name
-    # Close to the surveyed line: length within 1 %, every raw point within 0.25 m of it.
+    # Close to the surveyed line: length within 2 %, every raw point within 0.6 m of it (the
+    # 1.0 m smoothing, which TUMFTM's racelines need, moves the tightest hairpins' apexes by up
+    # to 0.52 m; Shanghai), and most of them within 0.1 m.
     raw_length = np.sum(np.hypot(*(np.roll(raw[:, :2], -1, 0) - raw[:, :2]).T))
-    assert track.length == pytest.approx(raw_length, rel=0.01)
-    assert np.max(np.abs(check.signed_distance(raw[:, :2], c))) < 0.25
+    assert track.length == pytest.approx(raw_length, rel=0.02)
+    off = np.abs(check.signed_distance(raw[:, :2], c))
+    assert off.max() < 0.6 and np.mean(off < 0.1) > 0.75
     # Walls: each simple, not crossing the other, each on its own side.
     assert check.self_crossings(left) == []
     assert check.self_crossings(right) == []
@@ -64,9 +67,17 @@ def test_real_circuit_has_valid_walls(circuits_dir, make_track, check, name):
     np.testing.assert_allclose(to_right[gentle], nominal_right, rtol=0.02)
 
 
+def full_smoothing() -> float:
+    from f1exp.config import group_option
+
+    return float(group_option("track", "csv", "track.path=x").smoothing)
+
+
 def test_scale_multiplies_lengths_and_widths(circuits_dir, make_track):
     path = str(circuits_dir / "Oschersleben_centerline.csv")
-    full, half = make_track("csv", path=path), make_track("csv", path=path, scale=0.5)
+    # Smoothing is in metres of the scaled track: halve it too for the same shape at half size.
+    full = make_track("csv", path=path)
+    half = make_track("csv", path=path, scale=0.5, smoothing=0.5 * full_smoothing())
     assert half.length == pytest.approx(0.5 * full.length, rel=0.01)
     np.testing.assert_allclose(half.w_left, 0.55)
 
@@ -84,7 +95,7 @@ def write(tmp_path, lines, name="track.csv"):
 
 def test_synthetic_circle_loads(tmp_path, make_track):
     path = write(tmp_path, [HEADER] + circle_rows(w_right=0.5, w_left=1.5))
-    track = make_track("csv", path=path)
+    track = make_track("csv", path=path, smoothing=0.4)
     # 60 chords of a radius-10 circle, smoothed by 0.4 m: the length is 2 pi 10 to 0.5 %.
     assert track.length == pytest.approx(2 * np.pi * 10, rel=5e-3)
     np.testing.assert_allclose(track.w_left, 1.5)
