@@ -17,7 +17,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from f1exp.evaluation.harness import evaluation_config, run_episodes
 from f1exp.evaluation.record import EpisodeResult
-from f1exp.tracks.circuits import circuit_names
+from f1exp.tracks.circuits import circuit_names, circuit_path
 
 
 @dataclass
@@ -78,10 +78,17 @@ def chosen_circuits(cfg: DictConfig) -> list[str]:
     return [str(name) for name in choice]
 
 
+def name_circuit(track_cfg: DictConfig, name: str) -> None:
+    """Point a track=circuit node at circuit `name` (its path too: a resolved config no longer
+    derives it from the name)."""
+    track_cfg.name = name
+    track_cfg.path = str(circuit_path(name, track_cfg.folder))
+
+
 def evaluate_circuit(cfg: DictConfig | dict, name: str, device: str) -> CircuitRow:
     """The row of circuit `name` under the config's driver and evaluation rules."""
     cfg = OmegaConf.create(cfg) if isinstance(cfg, dict) else cfg.copy()
-    cfg.track.name = name
+    name_circuit(cfg.track, name)
     cfg = evaluation_config(cfg)
     track, episodes = run_episodes(cfg, device)
     line = getattr(track, "raceline", None)
@@ -109,15 +116,19 @@ def run_leaderboard(cfg: DictConfig, device: str = "cpu") -> list[CircuitRow]:
         raise ValueError(f"leaderboard.workers must be >= 1, got {workers}")
     if workers == 1:
         return [evaluate_circuit(cfg, name, device) for name in names]
-    plain = OmegaConf.to_container(cfg, resolve=True)
+    # Each circuit's config resolved here, after naming it: what refers to the track (a
+    # map-following policy's `track: ${track}`) follows it.
+    plain = []
+    for name in names:
+        one = cfg.copy()
+        name_circuit(one.track, name)
+        plain.append(OmegaConf.to_container(one, resolve=True))
     with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-        rows = list(pool.map(_worker_row, [plain] * len(names), names, [device] * len(names)))
+        rows = list(pool.map(_worker_row, plain, names, [device] * len(names)))
     from hydra.utils import instantiate
 
-    for row in rows:
-        track_cfg = OmegaConf.create(plain["track"])
-        track_cfg.name = row.name
-        row.track = instantiate(track_cfg)
+    for row, one in zip(rows, plain, strict=True):
+        row.track = instantiate(OmegaConf.create(one["track"]))
     return rows
 
 
