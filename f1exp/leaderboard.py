@@ -43,14 +43,17 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
     out = Path(cfg.leaderboard.out) if cfg.leaderboard.out is not None else run_dir
     out.mkdir(parents=True, exist_ok=True)
     device = device_of(cfg)
-    rows = run_leaderboard(cfg, device)
-    for r in rows:
+    title = f"{cfg.agent.name} on sim={sim or cfg.sim._target_}"
+
+    def write(rows) -> None:  # after every circuit: a run stopped early keeps its rows
+        r = rows[-1]
         log.info("%s: %d/%d laps, lap %s s, ratio %s", r.name, r.clean_laps, r.laps_wanted,
                  r.lap_time, r.ratio)  # fmt: skip
-    title = f"{cfg.agent.name} on sim={sim or cfg.sim._target_}"
-    (out / "leaderboard.md").write_text(markdown(rows, title))
-    write_csv(rows, out / "leaderboard.csv")
-    save_grid_png(rows, out / "trajectories.png", title, int(cfg.leaderboard.grid_columns))
+        (out / "leaderboard.md").write_text(markdown(rows, title))
+        write_csv(rows, out / "leaderboard.csv")
+        save_grid_png(rows, out / "trajectories.png", title, int(cfg.leaderboard.grid_columns))
+
+    rows = run_leaderboard(cfg, device, on_row=write)
     summary = totals(rows)
     results = {
         "provenance": provenance(cfg, sim, "leaderboard", device),

@@ -8,6 +8,7 @@ processes (each with its own env and policy); the rows are the same either way.
 from __future__ import annotations
 
 import statistics
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from multiprocessing import get_context
@@ -108,14 +109,22 @@ def _worker_row(cfg: dict, name: str, device: str) -> CircuitRow:
     return row
 
 
-def run_leaderboard(cfg: DictConfig, device: str = "cpu") -> list[CircuitRow]:
-    """One row per circuit of leaderboard.circuits, in that order."""
+def run_leaderboard(
+    cfg: DictConfig, device: str = "cpu", on_row: Callable[[list[CircuitRow]], None] | None = None
+) -> list[CircuitRow]:
+    """One row per circuit of leaderboard.circuits, in that order; `on_row(rows so far)` after
+    each (so that a long run stopped early leaves the rows it has)."""
     names = chosen_circuits(cfg)
     workers = int(cfg.leaderboard.workers)
     if workers < 1:
         raise ValueError(f"leaderboard.workers must be >= 1, got {workers}")
+    rows: list[CircuitRow] = []
     if workers == 1:
-        return [evaluate_circuit(cfg, name, device) for name in names]
+        for name in names:
+            rows.append(evaluate_circuit(cfg, name, device))
+            if on_row is not None:
+                on_row(rows)
+        return rows
     # Each circuit's config resolved here, after naming it: what refers to the track (a
     # map-following policy's `track: ${track}`) follows it.
     plain = []
@@ -123,12 +132,15 @@ def run_leaderboard(cfg: DictConfig, device: str = "cpu") -> list[CircuitRow]:
         one = cfg.copy()
         name_circuit(one.track, name)
         plain.append(OmegaConf.to_container(one, resolve=True))
-    with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-        rows = list(pool.map(_worker_row, plain, names, [device] * len(names)))
     from hydra.utils import instantiate
 
-    for row, one in zip(rows, plain, strict=True):
-        row.track = instantiate(OmegaConf.create(one["track"]))
+    with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
+        done = pool.map(_worker_row, plain, names, [device] * len(names))
+        for row, one in zip(done, plain, strict=True):
+            row.track = instantiate(OmegaConf.create(one["track"]))
+            rows.append(row)
+            if on_row is not None:
+                on_row(rows)
     return rows
 
 
