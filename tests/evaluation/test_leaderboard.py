@@ -117,3 +117,12 @@ def test_unknown_circuit_is_one_line_naming_the_circuits(tmp_path):
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
     assert done.returncode == 2
     assert "no circuit named 'Smal'" in done.stderr and "Small" in done.stderr
+
+
+def test_the_preset_gives_circuits_and_the_raceline_envelope():
+    from f1exp.config import compose
+
+    cfg = compose(["experiments=leaderboard"])
+    assert cfg.track._target_ == "f1exp.tracks.load_circuit"
+    assert cfg.env.action.v_max == 8.0 and cfg.leaderboard.circuits == "all"
+    assert cfg.eval.laps == 2 and cfg.eval.episodes == 1
