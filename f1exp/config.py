@@ -65,6 +65,8 @@ os.environ.setdefault("RAY_ENABLE_UV_RUN_RUNTIME_ENV", "0")
 
 # ${f1exp_cores:} in the config (conf/hydra/launcher/joblib.yaml)
 OmegaConf.register_new_resolver("f1exp_cores", cores, replace=True)
+# ${f1exp_repo:}: the checkout's root, to find data beside it (conf/track/circuit.yaml)
+OmegaConf.register_new_resolver("f1exp_repo", lambda: str(REPO_ROOT), replace=True)
 # conf/hydra/launcher/joblib.yaml replaces the plugin's defaults under the plugin's own name (so
 # `hydra/launcher=joblib` is ours); Hydra checks it against the plugin's schema, which is what
 # we want, and warns that this matching by name is deprecated: in every process that composes.

@@ -18,7 +18,7 @@ FLOORS = [
     ["training"],
     ["ros"],
     ["sweep"],
-    ["train", "evaluate", "report", "__init__"],
+    ["train", "evaluate", "report", "leaderboard", "__init__"],
 ]
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
 
