@@ -6,6 +6,7 @@ defaults:
   - track: random
   - sim: mujoco
   - vehicle: f1tenth
+  - randomize: none
   - env: default
   - reward: progress
   - agent: dreamer

@@ -47,7 +47,7 @@ def test_option_composes_and_instantiates(group, option, tmp_path):
     top = group.split("/")[0]
     assert cfg[top] is not None
     torch.set_num_threads(1)
-    if top in ("track", "sim", "env", "reward", "vehicle"):
+    if top in ("track", "sim", "env", "reward", "vehicle", "randomize"):
         from f1exp.envs.factory import build_env
 
         if top == "sim" and option == "ros":

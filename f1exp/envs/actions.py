@@ -49,12 +49,14 @@ class ActionScaler:
         if not math.isfinite(a0):
             a0, replaced = 0.0, 1
         if not math.isfinite(a1):
-            slowest = min(self.v_max, max(self.v_min, 0.0))
-            a1, replaced = (
-                2.0 * (slowest - self.v_min) / (self.v_max - self.v_min) - 1.0,
-                replaced + 1,
-            )
+            a1, replaced = self.idle_action()[1], replaced + 1
         return min(1.0, max(-1.0, a0)), min(1.0, max(-1.0, a1)), replaced
+
+    def idle_action(self) -> tuple[float, float]:
+        """Straight ahead at the allowed speed closest to standstill: what replaces a
+        non-finite action, and what a delayed action path holds before the first action."""
+        slowest = min(self.v_max, max(self.v_min, 0.0))
+        return 0.0, 2.0 * (slowest - self.v_min) / (self.v_max - self.v_min) - 1.0
 
     def command(self, a0: float, a1: float) -> tuple[float, float]:
         """A clean action (see `clean`) -> (steering angle rad, target speed m/s)."""

@@ -75,6 +75,8 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
         track_factory=track_factory,
         render_mode=render_mode,
         footprint=vehicle.footprint,
+        randomizer=instantiate(cfg.randomize),
+        vehicle=vehicle,
     )
 
 

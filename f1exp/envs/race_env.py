@@ -17,6 +17,13 @@ from f1exp.envs.rewards import Reward, StepContext
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sensors.observation import build_observation, observation_space
 from f1exp.sim.base import CarState, SimBackend
+from f1exp.sim.randomize import (
+    ActionDelay,
+    DomainRandomizer,
+    changes_vehicle,
+    randomized_lidar,
+    randomized_vehicle,
+)
 from f1exp.sim.scene import Footprint
 
 
@@ -79,11 +86,18 @@ class RaceEnv(gym.Env):
     heading), scan (the full simulated scan in metres, noise included, clipped to the range),
     progress (fraction of the current lap), total_progress (laps driven, fractional), lap
     (completed laps), lap_times (s), collision, wrong_way, time (s), nonfinite_actions (action
-    components replaced this episode); after a step also reward_terms.
+    components replaced this episode), domain (this episode's randomised parameters); after a
+    step also reward_terms.
+
+    Domain randomisation (`randomizer`, conf/randomize/): at every reset the episode's car
+    physics (given to the simulator as a changed `vehicle`), LiDAR noise and dropout, and a
+    latency of k control steps in the action path (the simulator receives the command of k
+    steps ago; before that, ActionScaler.idle_action's) are drawn from the env's generator;
+    info["domain"] holds the draw ({} without randomisation).
 
     Arguments: `sim_factory(track)` builds the backend for a track; `track_factory(seed)` is
     given when the track changes every episode (env.new_track_each_episode); `footprint` is the
-    car's body, drawn by `render()`.
+    car's body, drawn by `render()`; `vehicle` is the nominal car the randomizer perturbs.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
@@ -101,6 +115,8 @@ class RaceEnv(gym.Env):
         track_factory: Callable[[int], Any] | None = None,
         render_mode: str | None = None,
         footprint: Footprint | None = None,
+        randomizer: DomainRandomizer | None = None,
+        vehicle=None,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
@@ -114,6 +130,11 @@ class RaceEnv(gym.Env):
         self.reward = reward
         self.rules = rules
         self.speed_scale = speed_scale
+        self.randomizer = randomizer
+        self.vehicle = vehicle
+        self.domain: dict = {}
+        self.sensor = lidar  # this episode's LiDAR (randomised noise and dropout)
+        self.delay = ActionDelay(0, (0.0, 0.0))
         self.observation_space = observation_space(lidar.beams, downsample)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         self.nonfinite_actions = 0
@@ -136,6 +157,7 @@ class RaceEnv(gym.Env):
         super().reset(seed=seed)
         if self.track_factory is not None:
             self._use_track(self.track_factory(int(self.np_random.integers(2**31))))
+        self._randomize()
         if pose is not None:
             check_on_road(pose, self.track)
         else:
@@ -151,7 +173,7 @@ class RaceEnv(gym.Env):
         s, _, _ = self.track.project(state.pose[:2])
         self.laps.reset(float(s), self.t)
         self.trajectory = [state.pose[:2].copy()]
-        scan = self.lidar.measure(self.sim.scan(), self.np_random)
+        scan = self.sensor.measure(self.sim.scan(), self.np_random)
         self._last_scan = scan
         return self._observe(state, scan), self._info(state, scan, collision=False)
 
@@ -159,11 +181,11 @@ class RaceEnv(gym.Env):
         a0, a1, replaced = self.actions.clean(action)
         self.nonfinite_actions += replaced
         action = np.array([a0, a1], dtype=np.float32)
-        steer, speed = self.actions.command(a0, a1)
+        steer, speed = self.delay(self.actions.command(a0, a1))
         state = self.sim.step(steer, speed)
         self.t += self.sim.control_dt
         self.steps += 1
-        scan = self.lidar.measure(self.sim.scan(), self.np_random)
+        scan = self.sensor.measure(self.sim.scan(), self.np_random)
         self._last_scan = scan
         xy = np.array([state.x, state.y])
         self.trajectory.append(xy)
@@ -217,6 +239,17 @@ class RaceEnv(gym.Env):
 
     # -- helpers -------------------------------------------------------------------------------
 
+    def _randomize(self) -> None:
+        """Draw this episode's domain and apply it (the simulator was just reset or built)."""
+        self.domain = {} if self.randomizer is None else self.randomizer.sample(self.np_random)
+        if changes_vehicle(self.domain):
+            if self.vehicle is None:
+                raise ValueError("randomising the car's physics needs the env's nominal vehicle")
+            self.sim.set_vehicle(randomized_vehicle(self.vehicle, self.domain))
+        self.sensor = randomized_lidar(self.lidar, self.domain)
+        idle = self.actions.command(*self.actions.idle_action())
+        self.delay = ActionDelay(int(self.domain.get("latency_steps", 0)), idle)
+
     def _half_width(self, s: float, lateral: float) -> float:
         left, right = self.track.lateral_limits(s)
         return float(left if lateral >= 0 else right)
@@ -247,4 +280,5 @@ class RaceEnv(gym.Env):
             "wrong_way": self.laps.wrong_way,
             "time": self.t,
             "nonfinite_actions": self.nonfinite_actions,
+            "domain": dict(self.domain),
         }

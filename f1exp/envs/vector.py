@@ -45,6 +45,7 @@ VECTOR_INFO_KEYS = (
     "collision",
     "wrong_way",
     "time",
+    "domain",
 )
 WORKER_TIMEOUT = 60.0  # s a worker may take for one step or reset (a reset may build a track)
 DEATH_GRACE = 1.0  # s to wait for a worker whose pipe closed to be reaped (to name its signal)
@@ -59,6 +60,17 @@ THREAD_VARIABLES = (
 
 class WorkerError(RuntimeError):
     """An env worker process failed; the message names the worker and the cause."""
+
+
+def info_row(info: dict, i: int) -> dict:
+    """Env i's VECTOR_INFO_KEYS from a vector env's info. `domain` (a dict per env) arrives as
+    a dict of arrays with gymnasium's `_name` masks: it comes back as env i's plain dict."""
+    row = {k: info[k][i] for k in VECTOR_INFO_KEYS if k != "domain"}
+    domain = info["domain"]
+    row["domain"] = {
+        k: v[i].item() for k, v in domain.items() if not k.startswith("_") and domain[f"_{k}"][i]
+    }
+    return row
 
 
 def torch_threads_beside_workers(cores: int, workers: int) -> int:

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from f1exp.agents.policy import Policy
-from f1exp.envs.vector import VECTOR_INFO_KEYS as KEYS  # what a vector env passes on
+from f1exp.envs.vector import info_row  # what a vector env passes on, per env
 from f1exp.evaluation.record import EpisodeResult, episode_record
 
 
@@ -43,7 +43,7 @@ def run_vector_episodes(
         raise ValueError(f"episodes_per_env must be >= 1, got {episodes_per_env}")
     obs, infos = envs.reset(seed=None if seed is None else [seed + i for i in range(n)])
     results: list[list[EpisodeResult]] = [[] for _ in range(n)]
-    rows = [[{k: infos[k][i] for k in KEYS}] for i in range(n)]
+    rows = [[info_row(infos, i)] for i in range(n)]
     returns = [0.0] * n
     restarting = [False] * n
     for p in policies:
@@ -60,7 +60,7 @@ def run_vector_episodes(
         )
         obs, reward, terminated, truncated, infos = envs.step(actions)
         for i in range(n):
-            row = {k: infos[k][i] for k in KEYS}
+            row = info_row(infos, i)
             if restarting[i]:  # this step was the autoreset: a new episode's first observation
                 restarting[i] = False
                 rows[i], returns[i] = [row], 0.0

@@ -22,6 +22,7 @@ class EpisodeResult:
     wrong_way: bool = False
     time: float = 0.0  # s of simulated time
     reward: float = 0.0  # sum of the rewards of its steps
+    domain: dict = field(default_factory=dict)  # the episode's randomised parameters
     trajectory: np.ndarray = field(default=None, repr=False)  # (steps + 1, 2) positions
     speeds: np.ndarray = field(default=None, repr=False)  # (steps + 1,) m/s
 
@@ -47,6 +48,7 @@ def episode_record(infos: Sequence[Mapping], reward: float = 0.0) -> EpisodeResu
         wrong_way=bool(last["wrong_way"]),
         time=float(last["time"]),
         reward=float(reward),
+        domain=dict(infos[0]["domain"]),
         trajectory=np.asarray([info["pose"][:2] for info in infos]),
         speeds=np.asarray([info["speed"] for info in infos]),
     )

@@ -25,6 +25,7 @@ class LidarSensor:
     min_range: float
     noise_std: float
     offset: float
+    dropout: float = 0.0  # probability that a beam returns nothing (domain randomisation)
 
     def __post_init__(self) -> None:
         if self.beams < 2:
@@ -38,6 +39,8 @@ class LidarSensor:
             )
         if self.noise_std < 0.0:
             raise ValueError(f"env.lidar.noise_std must be >= 0, got {self.noise_std}")
+        if not 0.0 <= self.dropout <= 1.0:
+            raise ValueError(f"the LiDAR dropout must be in [0, 1], got {self.dropout}")
 
     @property
     def angle_increment(self) -> float:
@@ -48,12 +51,15 @@ class LidarSensor:
         return -0.5 * self.fov + np.arange(self.beams) * self.angle_increment
 
     def measure(self, true_ranges: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """What the sensor reports for exact ray-cast distances: Gaussian noise, then clipping."""
+        """What the sensor reports for exact ray-cast distances: Gaussian noise, dropped beams
+        (no return: they read max_range, as a driver reads a missing return), then clipping."""
         ranges = np.array(true_ranges, dtype=np.float64)  # a copy: the caller's stays exact
         if self.noise_std > 0.0:
             noise = rng.standard_normal(ranges.shape)
             noise *= self.noise_std
             ranges += noise
+        if self.dropout > 0.0:
+            ranges[rng.random(ranges.shape) < self.dropout] = self.max_range
         # minimum/maximum in place rather than np.clip (the same NaN handling, a third of the
         # overhead: this runs every step)
         np.maximum(ranges, self.min_range, out=ranges)

@@ -57,5 +57,15 @@ class SimBackend(ABC):
     def collision(self) -> bool:
         """Whether the car's body touches a wall now (or touched one during the last step)."""
 
+    def set_vehicle(self, vehicle) -> None:
+        """Drive from now on a car with these VehicleParams (domain randomisation, applied
+        before a reset): friction, mass, acceleration and top-speed limits, steering angle and
+        rate limits. The low-level controllers keep their tuning; the body is not resized.
+        A backend whose physics are not ours (a remote simulator) refuses."""
+        raise ValueError(
+            f"{type(self).__name__} cannot change the car's physics per episode: use "
+            "randomize=none, or randomise only lidar_* and latency_steps"
+        )
+
     def close(self) -> None:  # noqa: B027 - backends without resources need not override it
         """Release resources (viewers, processes, sockets)."""

@@ -35,7 +35,15 @@ import numpy as np
 
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState, SimBackend
-from f1exp.sim.mujoco_car import STEER_JOINTS, CarSpec, ackermann, bicycle_angle, car_mjcf
+from f1exp.sim.mujoco_car import (
+    STEER_JOINTS,
+    WHEEL_JOINTS,
+    CarSpec,
+    ackermann,
+    bicycle_angle,
+    car_mjcf,
+    chassis_inertial,
+)
 from f1exp.sim.raycast import RayCaster
 from f1exp.sim.scene import RayScene, WallSpec, collision_xml
 from f1exp.sim.vehicle import VehicleParams
@@ -112,6 +120,24 @@ class MujocoBackend(SimBackend):
         self.reset(track.pose_at(0.0))
 
     # -- SimBackend -------------------------------------------------------------------------------
+
+    def set_vehicle(self, vehicle: VehicleParams) -> None:
+        """Change the built model in place (recompiling the walls would take far longer): the
+        wheels' and ground's friction (MuJoCo takes the larger of a pair), the chassis's mass
+        and inertia as car_mjcf places them, the drive's gain and force limit (it commands an
+        acceleration, like the single-track backend's controller); the steering and speed
+        limits are read from self.vehicle at every step."""
+        m = self.model
+        for geom in ("ground", *WHEEL_JOINTS):
+            m.geom_friction[m.geom(geom).id, 0] = vehicle.mu
+        mass, x, izz = chassis_inertial(self.car, vehicle)
+        chassis = m.body("chassis").id
+        m.body_mass[chassis], m.body_ipos[chassis, 0] = mass, x
+        m.body_inertia[chassis] = izz
+        kv = vehicle.m * self.car.speed_gain
+        m.actuator_gainprm[self._drive, 0], m.actuator_biasprm[self._drive, 2] = kv, -kv
+        mujoco.mj_setConst(m, self.data)
+        self.vehicle, self._drive_force = vehicle, vehicle.m * vehicle.a_max
 
     def reset(self, pose: np.ndarray, speed: float = 0.0) -> CarState:
         x, y, yaw = (float(v) for v in pose)

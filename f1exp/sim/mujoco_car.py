@@ -80,8 +80,10 @@ def bicycle_angle(left: float, right: float, wheelbase: float, track_width: floa
     return math.atan(2.0 * tl * tr / (tl + tr))
 
 
-def car_mjcf(car: CarSpec, vehicle: VehicleParams) -> tuple[str, str]:
-    """(body XML, actuator XML) of the car; actuators: steer_left, steer_right, drive."""
+def chassis_inertial(car: CarSpec, vehicle: VehicleParams) -> tuple[float, float, float]:
+    """(mass, x of its centre of mass from base_link, yaw inertia about it) of the chassis that
+    make the whole car weigh vehicle.m, with its centre of mass lr ahead of the rear axle and
+    yaw inertia vehicle.I about it."""
     L, r, hw = vehicle.wheelbase, car.wheel_radius, 0.5 * car.track_width
     wheel_inertia = 0.4 * car.wheel_mass * r**2  # solid sphere
     knuckle_inertia = 0.4 * car.knuckle_mass * r**2  # taken as a sphere of the wheel's size
@@ -100,6 +102,14 @@ def car_mjcf(car: CarSpec, vehicle: VehicleParams) -> tuple[str, str]:
         raise ValueError(
             f"sim.car masses leave no yaw inertia for the chassis (vehicle.I = {vehicle.I})"
         )
+    return m_chassis, x_chassis, izz
+
+
+def car_mjcf(car: CarSpec, vehicle: VehicleParams) -> tuple[str, str]:
+    """(body XML, actuator XML) of the car; actuators: steer_left, steer_right, drive."""
+    L, r, hw = vehicle.wheelbase, car.wheel_radius, 0.5 * car.track_width
+    knuckle_inertia = 0.4 * car.knuckle_mass * r**2  # taken as a sphere of the wheel's size
+    m_chassis, x_chassis, izz = chassis_inertial(car, vehicle)
     hz = 0.5 * car.body_height
     box_z = car.ground_clearance + hz - r  # box centre relative to the axle-height chassis frame
     wheel_geom = (

@@ -68,17 +68,11 @@ class SingleTrackBackend(SimBackend):
         lidar_caster: str,
         walls: WallSpec | Mapping,
     ) -> None:
-        self.vehicle = vehicle
         self.dt = float(dt)
         self.control_dt = float(control_dt)
         self._substeps = physics_steps(self.control_dt, self.dt)
-        self.model = SingleTrackModel(vehicle, kinematic_below)
-        if self.model.rk4_amplification(self.dt) > 1.0:
-            raise ValueError(
-                f"sim.dt={self.dt} s is too long for RK4 on this car's lateral dynamics at "
-                f"sim.kinematic_below={kinematic_below} m/s (they would blow up): shorten dt "
-                "or raise kinematic_below"
-            )
+        self._kinematic_below = kinematic_below
+        self.set_vehicle(vehicle)
         self.steer_control = SteeringController(
             vehicle.sv_min,
             vehicle.sv_max,
@@ -115,6 +109,19 @@ class SingleTrackBackend(SimBackend):
         self.reset(track.pose_at(0.0))
 
     # -- SimBackend ----------------------------------------------------------------------------
+    def set_vehicle(self, vehicle: VehicleParams) -> None:
+        """The ST model's parameters and input limits become `vehicle`'s. The controllers keep
+        their gains; the model clips their outputs to the new steering-rate and acceleration
+        limits, as it clips them to the nominal ones."""
+        model = SingleTrackModel(vehicle, self._kinematic_below)
+        if model.rk4_amplification(self.dt) > 1.0:
+            raise ValueError(
+                f"sim.dt={self.dt} s is too long for RK4 on this car's lateral dynamics at "
+                f"sim.kinematic_below={self._kinematic_below} m/s (they would blow up): shorten "
+                "dt or raise kinematic_below"
+            )
+        self.vehicle, self.model = vehicle, model
+
     def reset(self, pose: np.ndarray, speed: float = 0.0) -> CarState:
         x, y, yaw = (float(v) for v in np.asarray(pose, dtype=np.float64).reshape(3))
         yaw = (yaw + math.pi) % TWO_PI - math.pi

@@ -85,8 +85,11 @@ def _heading_profile(rng, length, harmonics, spread, samples):
     return s, heading, curvature
 
 
-def _close_loop(s, heading, curvature, length):
+def _close_loop(s, heading, curvature, length, basis=None):
     """Add a first-harmonic heading correction a sin(ws) + b (cos(ws) - 1) that closes the loop.
+
+    `basis` = (two periodic heading corrections, their rates along s), each (2, samples),
+    replaces that first harmonic (f1exp.tracks.circuit_generator bends only inside corners).
 
     The heading already returns to itself + 2 pi; the position closes when the integral of
     exp(i heading) over the lap vanishes. Newton's method on (a, b) with the analytic Jacobian
@@ -95,8 +98,11 @@ def _close_loop(s, heading, curvature, length):
     """
     omega = 2 * np.pi / length
     ds = length / len(s)
-    basis = np.stack([np.sin(omega * s), np.cos(omega * s) - 1.0])
-    basis_rate = np.stack([omega * np.cos(omega * s), -omega * np.sin(omega * s)])
+    if basis is None:
+        basis = np.stack([np.sin(omega * s), np.cos(omega * s) - 1.0])
+        basis_rate = np.stack([omega * np.cos(omega * s), -omega * np.sin(omega * s)])
+    else:
+        basis, basis_rate = basis
     ab = np.zeros(2)
     for _ in range(_CLOSURE_ITERATIONS):
         direction = np.exp(1j * (heading + ab @ basis))

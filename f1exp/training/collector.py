@@ -12,7 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 from f1exp.agents.policy import Policy
-from f1exp.envs.vector import VECTOR_INFO_KEYS
+from f1exp.envs.vector import info_row
 from f1exp.evaluation.record import EpisodeResult, episode_record
 
 
@@ -88,7 +88,7 @@ class Collector:
 
     @staticmethod
     def _row(info: dict, i: int) -> dict:
-        return {k: info[k][i] for k in VECTOR_INFO_KEYS}
+        return info_row(info, i)
 
     def _prefill_act(self, i: int) -> np.ndarray:
         if self.is_first[i]:

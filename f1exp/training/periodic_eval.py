@@ -1,7 +1,10 @@
 """Evaluation during training: the current agent, deterministic, on a configurable set of tracks.
 
 `trainer.eval.tracks` names them: `train` (the training track), the name of any conf/track/
-option (e.g. `oval`), or `csv:PATH` for a centerline file.
+option (e.g. `oval`), `NAME@SEED` for a seeded option with track.seed=SEED (held-out procedural
+tracks: `generator@2147483648`; training draws its per-episode seeds below 2**31), or `csv:PATH`
+for a centerline file. Evaluation runs the nominal car and sensor (randomize=none): the figure
+that selects best.pt must not depend on the episode's draw.
 """
 
 from __future__ import annotations
@@ -23,8 +26,15 @@ def track_config(name: str, cfg: DictConfig) -> DictConfig:
         return cfg.track
     if name.startswith("csv:"):
         return compose(["track=csv", f"track.path={name[len('csv:') :]}"]).track
+    option, _, seed = name.partition("@")
     try:
-        return compose([f"track={name}"]).track
+        seeded = [f"track.seed={int(seed)}"] if seed else []
+    except ValueError:
+        raise ValueError(
+            f"trainer.eval.tracks: {name!r}: the seed after '@' must be an integer"
+        ) from None
+    try:
+        return compose([f"track={option}", *seeded]).track
     except Exception as err:  # Hydra's MissingConfigException lists the options
         raise ValueError(f"trainer.eval.tracks: {name!r} is not a track option: {err}") from err
 
@@ -40,6 +50,7 @@ class PeriodicEvaluator:
             c = base.copy()
             c.track = track_config(str(name), cfg)
             c.env.new_track_each_episode = False
+            c.randomize = compose(["randomize=none"]).randomize
             self.envs[str(name)] = build_env(c)
         self.policy = DreamerPolicy(agent, device, explore=False)
         self.episodes = int(ev.episodes)
@@ -47,25 +58,35 @@ class PeriodicEvaluator:
         self.run_dir = run_dir
 
     def __call__(self, step: int, logger) -> dict:
-        """Run the episodes, log eval/* (the first track untagged, the others by name); returns
-        the first track's summary (f1exp.evaluation.summarize)."""
+        """Run the episodes, log eval/* (the first track untagged, the others by name, and
+        with several tracks eval_all/* over all of them); returns the summary
+        (f1exp.evaluation.summarize) of the first track, or of all tracks' episodes together
+        when there are several (what selects best.pt)."""
         from f1exp.sim.render import render_topdown
 
-        first = {}
+        every, first = [], {}
         for k, (name, env) in enumerate(self.envs.items()):
             results = [
                 run_episode(env, self.policy, seed=self.seed + i) for i in range(self.episodes)
             ]
+            every += results
             summary = summarize(results)
-            prefix = "eval" if k == 0 else f"eval_{name}"
-            logger.scalar(f"{prefix}/progress", summary["mean_progress"], step)
-            logger.scalar(f"{prefix}/collision_rate", summary["collision_rate"], step)
-            if summary["mean_lap_time"] is not None:
-                logger.scalar(f"{prefix}/lap_time", summary["mean_lap_time"], step)
+            self._log("eval" if k == 0 else f"eval_{name}", summary, step, logger)
             best = max(results, key=lambda r: r.progress)
             path = np.column_stack([best.trajectory, best.speeds])  # coloured by speed
             image = render_topdown(env.track, None, trajectory=path)
-            logger.image(f"{prefix}/trajectory", image, step)
+            logger.image(f"{'eval' if k == 0 else f'eval_{name}'}/trajectory", image, step)
             if k == 0:
                 first = summary
-        return first
+        if len(self.envs) == 1:
+            return first
+        pooled = summarize(every)
+        self._log("eval_all", pooled, step, logger)
+        return pooled
+
+    @staticmethod
+    def _log(prefix: str, summary: dict, step: int, logger) -> None:
+        logger.scalar(f"{prefix}/progress", summary["mean_progress"], step)
+        logger.scalar(f"{prefix}/collision_rate", summary["collision_rate"], step)
+        if summary["mean_lap_time"] is not None:
+            logger.scalar(f"{prefix}/lap_time", summary["mean_lap_time"], step)

@@ -144,6 +144,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                     logger.scalar("episode/progress", ep.progress, step)
                     for lap_time in ep.lap_times:
                         logger.scalar("episode/lap_time", lap_time, step)
+                    for name, value in ep.domain.items():  # randomize=...: the episode's car
+                        logger.scalar(f"domain/{name}", value, step)
                     logger.progress(step, progress=f"{ep.progress:.2f}")
 
                 if log_due(step):

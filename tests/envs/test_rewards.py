@@ -57,3 +57,32 @@ def test_weighted_sum_and_parts():
 def test_empty_reward_is_an_error():
     with pytest.raises(ValueError, match="reward.terms"):
         Reward({})
+
+
+def test_distance_reward_pays_per_metre_whatever_the_track_length():
+    """0.32 m gained (8 m/s for 40 ms) on an 80 m and a 550 m lap: ProgressReward pays 100 x
+    the lap fraction, 0.4 and 0.0582; DistanceReward at 1.25 per metre 0.4 on both."""
+    from f1exp.envs.rewards import DistanceReward
+
+    for length, progress in ((80.0, 0.4), (550.0, 100 * 0.32 / 550)):
+        c = ctx(delta_progress=0.32 / length, track_length=length)
+        assert 100.0 * ProgressReward(100.0)(c) == pytest.approx(progress)
+        assert 1.25 * DistanceReward(1.25)(c) == pytest.approx(0.4)
+
+
+@pytest.mark.parametrize("straight", [10.0, 200.0])
+def test_reward_distance_in_the_env_is_the_metres_driven_along_the_straight(straight):
+    """On an oval's bottom straight the centerline runs along +x: each step's progress term
+    is 1.25 x the x distance driven, on a 51 m and a 431 m lap alike."""
+    import f1exp
+
+    env = f1exp.make_env("track=oval", "sim=single_track", "reward=distance",
+                         f"track.straight_length={straight}")  # fmt: skip
+    _, info = env.reset(seed=0, options={"pose": [0.0, -5.0, 0.0]})
+    x0 = info["pose"][0]
+    for _ in range(20):
+        _, _, _, _, info = env.step(np.array([0.0, 0.0]))
+        x1 = info["pose"][0]
+        assert info["reward_terms"]["progress"] == pytest.approx(1.25 * (x1 - x0), abs=1e-9)
+        x0 = x1
+    assert x0 > 1.0

@@ -7,7 +7,8 @@ from f1exp.evaluation.record import better, episode_record, objective, summarize
 def infos(laps, lap_times, progress, collision, steps=3):
     rows = [
         {"pose": np.array([i, 0.0, 0.0]), "speed": float(i), "lap": 0, "lap_times": [],
-         "collision": False, "total_progress": 0.0, "wrong_way": False, "time": 0.04 * i}
+         "collision": False, "total_progress": 0.0, "wrong_way": False, "time": 0.04 * i,
+         "domain": {}}
         for i in range(steps)
     ]  # fmt: skip
     rows[-1].update(lap=laps, lap_times=lap_times, total_progress=progress, collision=collision)

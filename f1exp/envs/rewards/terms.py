@@ -41,6 +41,21 @@ class ProgressReward(RewardTerm):
         return ctx.delta_progress
 
 
+class DistanceReward(RewardTerm):
+    """Metres gained along the centerline: lap fraction gained x track length (wrap-safe).
+
+    ProgressReward pays a lap the same on an 80 m and a 550 m track, so a metre on the long one
+    is worth 7 x less and returns are not comparable between tracks. Paying per metre instead
+    makes the reward per second the speed along the track on every track: returns per unit
+    time are comparable, and a 550 m lap pays 550 / 80 = 6.9 x an 80 m one, as it takes about
+    that much longer to drive. (Dividing by a fixed reference length instead would only rescale
+    ProgressReward: still per lap, not per metre.)
+    """
+
+    def __call__(self, ctx: StepContext) -> float:
+        return ctx.delta_progress * ctx.track_length
+
+
 class CollisionPenalty(RewardTerm):
     """-penalty on every step that ends touching a wall."""
 
