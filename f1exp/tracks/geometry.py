@@ -101,6 +101,34 @@ def _grid_candidates(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return pairs[pairs[:, 0] != pairs[:, 1]]
 
 
+def close_pairs(points: np.ndarray, distance: float) -> np.ndarray:
+    """Pairs (i < j) of points nearer than `distance` to each other, shape (K, 2).
+
+    Points are hashed into square cells of side `distance`; only points in the same or a
+    neighbouring cell are compared, O(N) for evenly sampled tracks instead of O(N^2)."""
+    p = np.asarray(points, dtype=np.float64)
+    cell = np.floor((p - p.min(axis=0)) / distance).astype(np.int64)
+    rows = int(cell[:, 1].max()) + 3  # a margin row: the neighbours of the top row stay apart
+    key = (cell[:, 0] + 1) * rows + (cell[:, 1] + 1)
+    order = np.argsort(key, kind="stable")
+    sorted_key = key[order]
+    found = []
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            target = key + dx * rows + dy
+            lo = np.searchsorted(sorted_key, target, side="left")
+            hi = np.searchsorted(sorted_key, target, side="right")
+            count = hi - lo
+            i = np.repeat(np.arange(len(p)), count)
+            j = order[np.repeat(lo, count) + np.arange(count.sum()) - np.repeat(
+                np.cumsum(count) - count, count)]  # fmt: skip
+            keep = i < j
+            found.append(np.stack([i[keep], j[keep]], axis=1))
+    pairs = np.concatenate(found)
+    gap = p[pairs[:, 0]] - p[pairs[:, 1]]
+    return pairs[np.hypot(gap[:, 0], gap[:, 1]) < distance]
+
+
 def crossing_pairs(a: np.ndarray, b: np.ndarray, skip_adjacent: int | None = None) -> np.ndarray:
     """Pairs (i < j) of segments a[k]-b[k] that meet, shape (K, 2).
 

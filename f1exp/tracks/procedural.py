@@ -134,10 +134,9 @@ def _largest_turns(curvature: np.ndarray, ds: np.ndarray) -> tuple[float, float]
 def _too_close(centerline: np.ndarray, min_distance: float, min_arc: float) -> bool:
     """Whether two vertices more than min_arc apart along the loop are nearer than min_distance."""
     s = geometry.cumulative_length(centerline)
-    gap = np.abs(s[:-1, None] - s[None, :-1])
-    gap = np.minimum(gap, s[-1] - gap)
-    dist = np.hypot(*(centerline[:, None, :] - centerline[None, :, :]).transpose(2, 0, 1))
-    return bool(np.any((gap > min_arc) & (dist < min_distance)))
+    i, j = geometry.close_pairs(centerline, min_distance).T
+    gap = np.abs(s[i] - s[j])
+    return bool(np.any(np.minimum(gap, s[-1] - gap) > min_arc))
 
 
 def random_track(

@@ -16,8 +16,8 @@ CONF_TRACK = Path(__file__).resolve().parents[2] / "conf" / "track"
 OPTIONS = sorted(p.stem for p in CONF_TRACK.glob("*.yaml"))
 
 
-def test_the_three_options_exist():
-    assert OPTIONS == ["csv", "oval", "random"]
+def test_the_track_options_exist():
+    assert OPTIONS == ["csv", "generator", "oval", "random"]
 
 
 @pytest.mark.parametrize("option", OPTIONS)
