@@ -89,6 +89,24 @@ def test_short_smoke_runs_per_image_encoder_and_with_workers(overrides, tmp_path
     assert (tmp_path / "checkpoint.pt").stat().st_size > 0
 
 
+def test_randomised_episodes_log_their_domain(tmp_path):
+    """randomize=generalist: every finished episode logs its draw as domain/<parameter>, and
+    periodic evaluation on a held-out generator seed (NAME@SEED) runs the nominal car."""
+    overrides = ["randomize=generalist", "sim.kinematic_below=0.8", "env.time_limit=1.0"]
+    overrides += ["trainer.steps=200", "trainer.prefill_steps=200", "trainer.eval_every=200"]
+    overrides += ["trainer.train_after=1000000"]  # no updates: this is about the logs
+    overrides += ["trainer.eval.tracks=[train,generator@2147483648]", "eval.time_limit=1.0"]
+    run(train_cmd(tmp_path, *overrides))
+    acc = scalars(tmp_path)
+    tags = set(acc.Tags()["scalars"])
+    ranges = {"friction_scale": (0.75, 1.1), "latency_steps": (0, 2)}
+    for name, (low, high) in ranges.items():
+        values = [e.value for e in acc.Scalars(f"domain/{name}")]
+        assert len(values) >= 4 and all(low <= v <= high for v in values), name
+        assert len(set(values)) > 1  # a new draw each episode
+    assert {"eval_generator@2147483648/progress", "eval_all/progress"} <= tags
+
+
 def test_trained_agent_evaluates_and_refuses_other_observations(smoke_run, tmp_path):
     import json
 

@@ -147,3 +147,24 @@ def test_vector_evaluation_repeats_sequential_episodes(cfg):
             assert g.steps == w.steps == 25
             np.testing.assert_array_equal(g.trajectory, w.trajectory)
             assert (g.progress, g.collision, g.laps) == (w.progress, w.collision, w.laps)
+
+
+@pytest.mark.parametrize("kind", ["none", "process"])
+def test_episode_records_carry_each_envs_domain_draw(kind):
+    """randomize=...: the draw each env reports at reset reaches its episode's record through
+    the vector env's info (what the trainer logs as domain/* and results.json holds)."""
+    from f1exp.agents.build import build_policy
+    from f1exp.evaluation import run_vector_episodes
+
+    ftg = compose([*OVERRIDES, "agent=ftg", "randomize=generalist", "sim.kinematic_below=0.8"])
+    singles = [build_env(ftg) for _ in range(2)]
+    want = [e.reset(seed=7 + i)[1]["domain"] for i, e in enumerate(singles)]
+    envs = make_vector_env(ftg, 2, kind)
+    try:
+        policies = [build_policy(ftg, envs.single_observation_space) for _ in range(2)]
+        got = run_vector_episodes(envs, policies, 1, seed=7)
+    finally:
+        envs.close()
+    assert [r[0].domain for r in got] == want
+    assert want[0] != want[1] and set(want[0]) == set(ftg.randomize.ranges)
+    assert "domain" in got[0][0].to_json()
