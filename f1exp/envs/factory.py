@@ -31,8 +31,9 @@ def build_actions(env_cfg: DictConfig) -> ActionScaler:
 
 
 def build_track(track_cfg: DictConfig, seed: int | None = None):
-    """Instantiate the track; `seed` replaces track.seed (random tracks regenerated per episode)."""
-    kwargs = {"seed": seed} if seed is not None else {}
+    """Instantiate the track; `seed` replaces track.seed (random tracks regenerated per episode;
+    a track without a seed, an oval or a CSV file, is rebuilt the same)."""
+    kwargs = {"seed": seed} if seed is not None and "seed" in track_cfg else {}
     return instantiate(track_cfg, **kwargs)
 
 

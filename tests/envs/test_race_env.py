@@ -153,3 +153,13 @@ def test_new_random_track_each_episode():
     b = e.track.centerline.copy()
     assert a.shape != b.shape or not np.allclose(a, b)
     e.close()
+
+
+def test_a_new_track_each_episode_rebuilds_a_seedless_track_the_same():
+    import f1exp
+
+    env = f1exp.make_env("track=oval", "sim=single_track", "env.new_track_each_episode=true")
+    env.reset(seed=0)
+    first = env.track.centerline.copy()
+    env.reset(seed=1)
+    np.testing.assert_array_equal(env.track.centerline, first)
