@@ -20,7 +20,7 @@ import numpy as np
 
 from f1exp.tracks import geometry
 from f1exp.tracks.errors import TrackError
-from f1exp.tracks.procedural import _close_loop, _too_close
+from f1exp.tracks.procedural import close_loop, too_close
 from f1exp.tracks.track import Track
 
 
@@ -162,7 +162,7 @@ def random_circuit(
         heading = np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]))]) * (
             lap / samples
         )
-        closed = _close_loop(s, heading, kappa, lap, basis=_corner_basis(s, kappa, lap))
+        closed = close_loop(s, heading, kappa, lap, basis=_corner_basis(s, kappa, lap))
         if closed is None:
             continue
         points, kappa = closed
@@ -171,7 +171,7 @@ def random_circuit(
         if rng.uniform() < mirror_probability:
             points = points * [-1.0, 1.0]  # reflected in the y axis, it runs clockwise
         centerline, _ = geometry.resample_closed(points, spacing)
-        if _too_close(centerline, road + min_gap, neighbour_arc):
+        if too_close(centerline, road + min_gap, neighbour_arc):
             continue
         half = np.full(len(centerline), road / 2)
         try:

@@ -85,7 +85,7 @@ def _heading_profile(rng, length, harmonics, spread, samples):
     return s, heading, curvature
 
 
-def _close_loop(s, heading, curvature, length, basis=None):
+def close_loop(s, heading, curvature, length, basis=None):
     """Add a first-harmonic heading correction a sin(ws) + b (cos(ws) - 1) that closes the loop.
 
     `basis` = (two periodic heading corrections, their rates along s), each (2, samples),
@@ -131,7 +131,7 @@ def _largest_turns(curvature: np.ndarray, ds: np.ndarray) -> tuple[float, float]
     return float(np.max(runs, initial=0.0)), float(-np.min(runs, initial=0.0))
 
 
-def _too_close(centerline: np.ndarray, min_distance: float, min_arc: float) -> bool:
+def too_close(centerline: np.ndarray, min_distance: float, min_arc: float) -> bool:
     """Whether two vertices more than min_arc apart along the loop are nearer than min_distance."""
     s = geometry.cumulative_length(centerline)
     i, j = geometry.close_pairs(centerline, min_distance).T
@@ -187,7 +187,7 @@ def random_track(
         s, heading, curvature = _heading_profile(
             rng, length, harmonics, curvature_spread * headroom, samples
         )
-        closed = _close_loop(s, heading, curvature, length)
+        closed = close_loop(s, heading, curvature, length)
         if closed is None:
             continue
         points, curvature = closed
@@ -199,7 +199,7 @@ def random_track(
         if rng.uniform() < mirror_probability:
             points = points * [-1.0, 1.0]  # reflected in the y axis, it runs clockwise
         centerline, _ = geometry.resample_closed(points, spacing)
-        if _too_close(centerline, width + min_gap, np.pi * min_radius):
+        if too_close(centerline, width + min_gap, np.pi * min_radius):
             continue
         half = np.full(len(centerline), width / 2)
         try:

@@ -1,6 +1,7 @@
 """Domain randomisation: every parameter really changes the simulation, the draws are seeded
 and reported, bad ranges name their key."""
 
+import functools
 import math
 
 import numpy as np
@@ -39,15 +40,24 @@ CHANGED = {
 }
 
 
+@functools.cache
+def backend(sim_name: str):
+    return instantiate(group_option("sim", sim_name))(track=TRACK, vehicle=NOMINAL, lidar=LIDAR)
+
+
 def drive(sim_name: str, vehicle) -> np.ndarray:
     """Poses of 2 s of full throttle to 4 m/s with the wheel swung hard left, then right."""
-    sim = instantiate(group_option("sim", sim_name))(track=TRACK, vehicle=NOMINAL, lidar=LIDAR)
-    if vehicle is not NOMINAL:
-        sim.set_vehicle(vehicle)
+    sim = backend(sim_name)
+    sim.set_vehicle(vehicle)
     sim.reset(TRACK.pose_at(0.0))
     steps = round(2.0 / sim.control_dt)
     poses = [sim.step(0.4 if k < steps // 2 else -0.4, 4.0).pose for k in range(steps)]
     return np.array(poses)
+
+
+@functools.cache
+def nominal(sim_name: str) -> np.ndarray:
+    return drive(sim_name, NOMINAL)
 
 
 def test_the_generalist_ranges_name_every_parameter():
@@ -59,12 +69,17 @@ def test_the_generalist_ranges_name_every_parameter():
 @pytest.mark.parametrize("sim_name", ["single_track", "mujoco"])
 @pytest.mark.parametrize("name", VEHICLE)
 def test_each_vehicle_parameter_changes_the_trajectory(sim_name, name):
-    nominal = drive(sim_name, NOMINAL)
     changed = drive(sim_name, randomized_vehicle(NOMINAL, {name: CHANGED[name]}))
-    assert np.max(np.hypot(*(changed - nominal)[:, :2].T)) > 0.01, name
-    # and back: the nominal car again gives the nominal trajectory
-    again = drive(sim_name, randomized_vehicle(NOMINAL, {}))
-    np.testing.assert_allclose(again, nominal, atol=1e-9)
+    assert np.max(np.hypot(*(changed - nominal(sim_name))[:, :2].T)) > 0.01, name
+
+
+@pytest.mark.parametrize("sim_name", ["single_track", "mujoco"])
+def test_the_nominal_car_again_drives_as_before(sim_name):
+    """set_vehicle changes the built model in place: setting the nominal car back after every
+    parameter changed at once restores the nominal trajectory exactly."""
+    reference = nominal(sim_name)
+    drive(sim_name, randomized_vehicle(NOMINAL, CHANGED))
+    np.testing.assert_allclose(drive(sim_name, NOMINAL), reference, atol=1e-12)
 
 
 @pytest.mark.parametrize("sim_name", ["single_track", "mujoco"])
