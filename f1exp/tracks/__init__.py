@@ -1,5 +1,6 @@
 """Race tracks: the Track type, procedural generators and the CSV loader (Hydra `_target_`s)."""
 
+from f1exp.tracks.circuit_generator import random_circuit
 from f1exp.tracks.circuits import load_circuit
 from f1exp.tracks.csv_loader import load_csv
 from f1exp.tracks.errors import TrackError
@@ -14,6 +15,7 @@ __all__ = [
     "load_circuit",
     "load_csv",
     "oval",
+    "random_circuit",
     "random_track",
     "read_raceline",
 ]

@@ -85,8 +85,11 @@ def _heading_profile(rng, length, harmonics, spread, samples):
     return s, heading, curvature
 
 
-def _close_loop(s, heading, curvature, length):
+def close_loop(s, heading, curvature, length, basis=None):
     """Add a first-harmonic heading correction a sin(ws) + b (cos(ws) - 1) that closes the loop.
+
+    `basis` = (two periodic heading corrections, their rates along s), each (2, samples),
+    replaces that first harmonic (f1exp.tracks.circuit_generator bends only inside corners).
 
     The heading already returns to itself + 2 pi; the position closes when the integral of
     exp(i heading) over the lap vanishes. Newton's method on (a, b) with the analytic Jacobian
@@ -95,8 +98,11 @@ def _close_loop(s, heading, curvature, length):
     """
     omega = 2 * np.pi / length
     ds = length / len(s)
-    basis = np.stack([np.sin(omega * s), np.cos(omega * s) - 1.0])
-    basis_rate = np.stack([omega * np.cos(omega * s), -omega * np.sin(omega * s)])
+    if basis is None:
+        basis = np.stack([np.sin(omega * s), np.cos(omega * s) - 1.0])
+        basis_rate = np.stack([omega * np.cos(omega * s), -omega * np.sin(omega * s)])
+    else:
+        basis, basis_rate = basis
     ab = np.zeros(2)
     for _ in range(_CLOSURE_ITERATIONS):
         direction = np.exp(1j * (heading + ab @ basis))
@@ -125,13 +131,12 @@ def _largest_turns(curvature: np.ndarray, ds: np.ndarray) -> tuple[float, float]
     return float(np.max(runs, initial=0.0)), float(-np.min(runs, initial=0.0))
 
 
-def _too_close(centerline: np.ndarray, min_distance: float, min_arc: float) -> bool:
+def too_close(centerline: np.ndarray, min_distance: float, min_arc: float) -> bool:
     """Whether two vertices more than min_arc apart along the loop are nearer than min_distance."""
     s = geometry.cumulative_length(centerline)
-    gap = np.abs(s[:-1, None] - s[None, :-1])
-    gap = np.minimum(gap, s[-1] - gap)
-    dist = np.hypot(*(centerline[:, None, :] - centerline[None, :, :]).transpose(2, 0, 1))
-    return bool(np.any((gap > min_arc) & (dist < min_distance)))
+    i, j = geometry.close_pairs(centerline, min_distance).T
+    gap = np.abs(s[i] - s[j])
+    return bool(np.any(np.minimum(gap, s[-1] - gap) > min_arc))
 
 
 def random_track(
@@ -182,7 +187,7 @@ def random_track(
         s, heading, curvature = _heading_profile(
             rng, length, harmonics, curvature_spread * headroom, samples
         )
-        closed = _close_loop(s, heading, curvature, length)
+        closed = close_loop(s, heading, curvature, length)
         if closed is None:
             continue
         points, curvature = closed
@@ -194,7 +199,7 @@ def random_track(
         if rng.uniform() < mirror_probability:
             points = points * [-1.0, 1.0]  # reflected in the y axis, it runs clockwise
         centerline, _ = geometry.resample_closed(points, spacing)
-        if _too_close(centerline, width + min_gap, np.pi * min_radius):
+        if too_close(centerline, width + min_gap, np.pi * min_radius):
             continue
         half = np.full(len(centerline), width / 2)
         try:
