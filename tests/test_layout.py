@@ -17,7 +17,7 @@ FLOORS = [
     ["evaluation"],
     ["training"],
     ["ros"],
-    ["sweep"],
+    ["sweep", "_plugins"],  # _plugins: the launchers Hydra loads from hydra_plugins
     ["train", "evaluate", "report", "__init__"],
 ]
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
@@ -37,7 +37,7 @@ def imports(path: Path):
 
 
 def test_every_package_has_a_floor():
-    top = {p.stem for p in PACKAGE.iterdir() if p.suffix == ".py" or (p / "__init__.py").exists()}
+    top = {p.stem for p in PACKAGE.iterdir() if p.suffix == ".py" or any(p.rglob("*.py"))}
     assert top == set(FLOOR), f"unplaced: {top - set(FLOOR)}, stale: {set(FLOOR) - top}"
 
 
