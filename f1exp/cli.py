@@ -39,7 +39,8 @@ class ConfigValueError(ValueError):
 
 
 def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
-    """The function @hydra.main wraps: check the config, run `job(cfg, run_dir)` (an Outcome),
+    """The function @hydra.main wraps: check the config, run `job(cfg, run_dir)` (an Outcome,
+    or just the objective),
     keep the run's record (run.json), return the objective to Hydra.
 
     A single run that fails exits with one line (status 2). A job of a multirun raises
@@ -76,6 +77,8 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
                 raise JobFailed(f"{run_dir}: {one_line(err)}") from None
             remove_if_empty(run_dir)
             fail(name, one_line(err))
+        if not isinstance(outcome, run_record.Outcome):  # a job that returns its figure alone
+            outcome = run_record.Outcome(None if outcome is None else float(outcome))
         run_record.finish(
             run_dir, "completed", objective=outcome.objective, details=outcome.details
         )

@@ -25,7 +25,7 @@ STATUSES = ("running", "completed", "failed", "stopped")
 class Outcome:
     """What a job returns: the figure Hydra's sweepers optimise, and the details to record."""
 
-    objective: float
+    objective: float | None
     details: dict[str, Any] = field(default_factory=dict)
 
 
