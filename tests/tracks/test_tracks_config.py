@@ -14,24 +14,33 @@ from f1exp.tracks import Track
 
 CONF_TRACK = Path(__file__).resolve().parents[2] / "conf" / "track"
 OPTIONS = sorted(p.stem for p in CONF_TRACK.glob("*.yaml"))
+NAMED = {"circuit": ["track.name=Spielberg"]}  # what the option needs from the command line
 
 
 def test_the_track_options_exist():
-    assert OPTIONS == ["csv", "generator", "oval", "random"]
+    assert OPTIONS == ["circuit", "csv", "generator", "oval", "random"]
 
 
 @pytest.mark.parametrize("option", OPTIONS)
 def test_yaml_keys_are_the_factory_parameters(option):
-    cfg = group_option("track", option)
+    cfg = group_option("track", option, *NAMED.get(option, ()))
     factory = get_method(cfg._target_)
-    params = inspect.signature(factory).parameters
+    params = {
+        n for n, p in inspect.signature(factory).parameters.items() if p.kind != p.VAR_KEYWORD
+    }
+    if option == "circuit":  # the rest goes on to the CSV loader, as **loader
+        params |= set(inspect.signature(get_method("f1exp.tracks.load_csv")).parameters)
     keys = set(cfg) - {"_target_"}
-    assert keys == set(params), f"{option}.yaml keys differ from {cfg._target_}'s parameters"
+    assert keys == params, f"{option}.yaml keys differ from {cfg._target_}'s parameters"
 
 
 @pytest.mark.parametrize("option", OPTIONS)
 def test_instantiates_with_hydra(option, request):
-    cfg = group_option("track", option)
+    cfg = group_option("track", option, *NAMED.get(option, ()))
+    if option == "circuit":
+        circuits = request.getfixturevalue("circuits_dir")  # skips without the shared data
+        cfg.folder = str(circuits)
+        cfg.path = str(circuits / "Spielberg_centerline.csv")
     if option == "csv":
         circuits = request.getfixturevalue("circuits_dir")
         cfg.path = str(circuits / "Spielberg_centerline.csv")
