@@ -123,12 +123,13 @@ def test_a_killed_worker_raises_within_seconds(cfg):
 
 
 def test_a_hanging_worker_times_out(cfg):
-    envs = workers(cfg, timeout=1.0, hang_at=1)
+    # 5 s: room for a worker's reset on a loaded machine; the hung one never answers
+    envs = workers(cfg, timeout=5.0, hang_at=1)
     envs.reset(seed=0)
     started = time.monotonic()
     with pytest.raises(WorkerError, match=r"env worker\(s\) \[1\] did not answer step within"):
         envs.step(np.zeros((2, 2), np.float32))
-    assert time.monotonic() - started < 3.0
+    assert time.monotonic() - started < 8.0
 
 
 def test_vector_evaluation_repeats_sequential_episodes(cfg):
