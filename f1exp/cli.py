@@ -40,8 +40,7 @@ class ConfigValueError(ValueError):
 
 def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[DictConfig], Any]:
     """The function @hydra.main wraps: check the config, run `job(cfg, run_dir)` (an Outcome,
-    or just the objective),
-    keep the run's record (run.json), return the objective to Hydra.
+    or just the objective), keep the run's record (run.json), return the objective to Hydra.
 
     A single run that fails exits with one line (status 2). A job of a multirun raises
     instead, so Hydra marks it failed and its launcher goes on with the others; its folder and
