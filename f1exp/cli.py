@@ -76,14 +76,22 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
                 raise JobFailed(f"{run_dir}: {one_line(err)}") from None
             remove_if_empty(run_dir)
             fail(name, one_line(err))
-        if not isinstance(outcome, run_record.Outcome):  # a job that returns its figure alone
-            outcome = run_record.Outcome(None if outcome is None else float(outcome))
+        if not isinstance(outcome, run_record.Outcome):  # its figure alone, a summary, nothing
+            outcome = _as_outcome(outcome)
         run_record.finish(
             run_dir, "completed", objective=outcome.objective, details=outcome.details
         )
         return outcome.objective
 
     return run
+
+
+def _as_outcome(value: Any):
+    from f1exp.run_record import Outcome
+
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return Outcome(float(value))
+    return Outcome(None, dict(value) if isinstance(value, dict) else {})
 
 
 class JobFailed(RuntimeError):
