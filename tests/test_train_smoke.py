@@ -207,3 +207,21 @@ def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum):
     assert saved["step"] == stopped_at > 100  # the checkpoint of the moment it stopped
     # The HParams summary with the latest evaluation (add_hparams writes its metrics as scalars)
     assert "hparam/mean_progress" in scalars(run_dir).Tags()["scalars"]
+
+
+def test_the_weights_export_keeps_the_agent_and_drops_the_run(smoke_run, tmp_path):
+    import torch
+
+    out = tmp_path / "agent.pt"
+    run([sys.executable, "-m", "f1exp.dreamer.checkpoint", "--weights-only",
+         str(smoke_run / "checkpoint.pt"), str(out)])  # fmt: skip
+    full = torch.load(smoke_run / "checkpoint.pt", weights_only=True)
+    slim = torch.load(out, weights_only=True)
+    assert set(slim) == {"format", "config", "counters", "agent"}
+    assert "optimizer" not in slim["agent"] and slim["config"] == full["config"]
+    weights, saved = slim["agent"]["modules"], full["agent"]["modules"]
+    assert weights.keys() == saved.keys()
+    assert all(torch.equal(weights[k], saved[k]) for k in saved)
+    assert out.stat().st_size < (smoke_run / "checkpoint.pt").stat().st_size / 2
+    best = torch.load(smoke_run / "best.pt", weights_only=True)
+    assert "optimizer" not in best["agent"]  # best.pt is weights only too

@@ -195,17 +195,23 @@ class DreamerAgent:
         return out
 
     # ----- checkpoints -----
-    def state_dict(self) -> dict:
-        return {
+    def state_dict(self, with_optimizer: bool = True) -> dict:
+        """Everything to continue training; `with_optimizer=False`: the weights alone (a policy
+        to race, a third of the size)."""
+        state = {
             "modules": self.modules.state_dict(),
-            "optimizer": self.opt.state_dict(),
             "updates": self.updates,
             "nonfinite_skips": self.nonfinite_skips,
         }
+        if with_optimizer:
+            state["optimizer"] = self.opt.state_dict()
+        return state
 
     def load_state_dict(self, state: Mapping) -> None:
+        """A state without "optimizer" (weights only) leaves the optimiser fresh."""
         self.modules.load_state_dict(state["modules"])
-        self.opt.load_state_dict(state["optimizer"])
+        if "optimizer" in state:
+            self.opt.load_state_dict(state["optimizer"])
         self.updates = int(state["updates"])
         self.nonfinite_skips = int(state["nonfinite_skips"])
 

@@ -8,6 +8,11 @@ up to date on reading (`upgrade_config`); files of versions that pickled numpy a
 refused with the command that converts one you trust:
 
     uv run python -m f1exp.dreamer.checkpoint --convert-trusted OLD.pt NEW.pt
+
+To ship a trained agent, keep its weights and config and drop the rest (replay, optimiser
+state, RNG states): the file f1exp-eval and f1exp-drive load, a few MB instead of tens:
+
+    uv run python -m f1exp.dreamer.checkpoint --weights-only RUN/checkpoint.pt agent.pt
 """
 
 from __future__ import annotations
@@ -171,13 +176,29 @@ def convert_trusted(src: Path, dst: Path) -> None:
     save_checkpoint(dst, {k: v for k, v in _tensors_for_arrays(payload).items() if k != "format"})
 
 
+def export_weights(src: Path, dst: Path) -> None:
+    """Write the agent's weights, the config and the counters of `src` (a run's checkpoint.pt
+    or best.pt) to `dst`: what a driver needs, nothing a continued run would."""
+    payload = load_checkpoint(src)
+    agent = {k: v for k, v in payload["agent"].items() if k != "optimizer"}
+    keep = {k: payload[k] for k in ("config", "counters", "evaluation") if k in payload}
+    save_checkpoint(dst, {**keep, "agent": agent})
+
+
 def main() -> None:
-    ap = argparse.ArgumentParser(description="Convert a trusted old f1exp checkpoint.")
-    ap.add_argument("--convert-trusted", nargs=2, metavar=("OLD", "NEW"), type=Path, required=True)
+    ap = argparse.ArgumentParser(description="Convert or slim down an f1exp checkpoint.")
+    task = ap.add_mutually_exclusive_group(required=True)
+    task.add_argument("--convert-trusted", nargs=2, metavar=("OLD", "NEW"), type=Path)
+    task.add_argument("--weights-only", nargs=2, metavar=("CHECKPOINT", "OUT"), type=Path)
     args = ap.parse_args()
-    convert_trusted(*args.convert_trusted)
-    load_checkpoint(args.convert_trusted[1])  # reads weights-only now
-    print(f"wrote {args.convert_trusted[1]}")
+    if args.convert_trusted:
+        convert_trusted(*args.convert_trusted)
+        dst = args.convert_trusted[1]
+    else:
+        export_weights(*args.weights_only)
+        dst = args.weights_only[1]
+    load_checkpoint(dst)  # reads back, weights-only
+    print(f"wrote {dst} ({dst.stat().st_size / 1e6:.1f} MB)")
 
 
 if __name__ == "__main__":

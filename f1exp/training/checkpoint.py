@@ -36,13 +36,13 @@ def save_run(path: Path, cfg: DictConfig, agent, replay, ratio, counters: Counte
 
 
 def save_best(path: Path, cfg: DictConfig, agent, counters: Counters, evaluation: dict) -> None:
-    """The agent of the best evaluation so far (no replay: a policy to race, not a run to
-    continue), loadable by f1exp-eval and f1exp-drive like checkpoint.pt."""
+    """The weights of the best evaluation so far (no replay, no optimiser state: a policy to
+    race, not a run to continue), loadable by f1exp-eval and f1exp-drive like checkpoint.pt."""
     save_checkpoint(
         path,
         {
             "config": OmegaConf.to_container(cfg, resolve=True),
-            "agent": agent.state_dict(),
+            "agent": agent.state_dict(with_optimizer=False),
             "counters": asdict(counters),
             "evaluation": {k: v for k, v in evaluation.items() if v is not None},
         },
