@@ -233,7 +233,35 @@ def resumed_config(cfg: DictConfig, saved_cfg: DictConfig) -> DictConfig:
     if any(o.startswith("trainer.steps=") for o in overrides):
         saved_cfg.trainer.steps = cfg.trainer.steps
     saved_cfg.resume = cfg.resume
+    added = fill_new_settings(saved_cfg, _composed_as_started(original, cfg))
+    if added:
+        log.warning("resume: the run predates %s; using today's defaults for them", added)
     return saved_cfg
+
+
+def _composed_as_started(original: list[str], cfg: DictConfig) -> DictConfig:
+    """The config today's code composes from the run's original command line."""
+    from f1exp.config import compose
+
+    try:
+        return compose([o for o in original if not o.startswith("hydra.")])
+    except Exception as e:  # noqa: BLE001 - a preset since renamed: fall back to this command's
+        log.warning("resume: cannot compose the run's original command line (%s)", e)
+        return cfg
+
+
+def fill_new_settings(saved: DictConfig, current: DictConfig, prefix: str = "") -> list[str]:
+    """Copy into `saved` every key of `current` it lacks (settings added since the run began,
+    at their defaults), recursing into the nodes both have; returns the keys copied."""
+    added = []
+    for key in current.keys():
+        node, path = current._get_node(key), f"{prefix}{key}"
+        if key not in saved:
+            saved[key] = node
+            added.append(path)
+        elif OmegaConf.is_dict(saved._get_node(key)) and OmegaConf.is_dict(node):
+            added += fill_new_settings(saved._get_node(key), node, f"{path}.")
+    return added
 
 
 def _original_overrides(run_dir: Path) -> list[str]:
