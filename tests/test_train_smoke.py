@@ -162,7 +162,11 @@ def test_resume_continues_step_counter_and_curves(smoke_run):
     record = (smoke_run / ".hydra" / "config.yaml").read_text()
     before = max(e.step for e in scalars(smoke_run).Scalars("perf/env_steps_per_s"))
     evals_before = [e.step for e in scalars(smoke_run).Scalars("eval/progress")]
-    run([sys.executable, "-m", "f1exp.train", f"resume={smoke_run}", "trainer.steps=600"])
+    done = run([sys.executable, "-m", "f1exp.train", f"resume={smoke_run}", "trainer.steps=600",
+                "trainer.torch_threads=1", "seed=5"])  # fmt: skip
+    log = done.stdout + done.stderr
+    # The machine's settings apply to the resumed run; the run's own ones stay (seed)
+    assert "torch threads: 1" in log and "ignoring overrides ['seed=5']" in log, log[-3000:]
     acc = scalars(smoke_run)
     steps = [e.step for e in acc.Scalars("perf/env_steps_per_s")]
     assert max(steps) > before and max(steps) <= 600

@@ -60,6 +60,12 @@ def cores_per_job() -> int:
 
 
 def train(cfg: DictConfig, run_dir: Path) -> dict:
+    from f1exp.training.checkpoint import load_run
+
+    saved = None
+    if cfg.resume is not None:  # its config decides, torch's threads included
+        saved = load_run(Path(cfg.resume))
+        cfg = resumed_config(cfg, OmegaConf.create(saved["config"]))
     device = configure_torch(cfg)
     import torch
 
@@ -67,16 +73,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     from f1exp.dreamer import Ratio, Replay, build_agent, param_summary
     from f1exp.envs.vector import make_vector_env
     from f1exp.evaluation.record import better
-    from f1exp.training.checkpoint import Counters, load_run, restore_run, save_best, save_run
+    from f1exp.training.checkpoint import Counters, restore_run, save_best, save_run
     from f1exp.training.collector import Collector
     from f1exp.training.periodic_eval import PeriodicEvaluator
     from f1exp.training.schedule import Every, EveryMinutes
     from f1exp.training.stop import RunStopped, StopOnSignal
 
-    saved = None
-    if cfg.resume is not None:
-        saved = load_run(Path(cfg.resume))
-        cfg = resumed_config(cfg, OmegaConf.create(saved["config"]))
     t = cfg.trainer
     # numpy randomness is drawn from explicit Generators (envs, replay, prefill), seeded there.
     random.seed(int(cfg.seed))
@@ -218,20 +220,27 @@ def train_objective(cfg: DictConfig, run_dir: Path) -> Outcome:
     return Outcome(value, {"objective_name": str(cfg.trainer.objective), **result})
 
 
+# What a resumed run may change from the command line: how far it goes and the machine it runs
+# on; everything else is the run's own config.
+RESUME_OVERRIDES = ("trainer.steps", "trainer.torch_threads", "device")
+
+
 def resumed_config(cfg: DictConfig, saved_cfg: DictConfig) -> DictConfig:
     """A resumed run continues with the config it was trained with; of the command line's
-    overrides only trainer.steps (how far to go) applies, the others are ignored, loudly."""
+    overrides only RESUME_OVERRIDES apply, the others are ignored, loudly."""
     overrides = HydraConfig.get().overrides.task if HydraConfig.initialized() else []
     original = _original_overrides(Path(cfg.resume))  # a requeued job repeats them: no news
+    applied = [o for o in overrides if o.split("=", 1)[0] in RESUME_OVERRIDES]
     ignored = [
         o
         for o in overrides
-        if not o.startswith(("resume=", "trainer.steps=", "hydra.")) and o not in original
+        if o not in applied and not o.startswith(("resume=", "hydra.")) and o not in original
     ]
     if ignored:
         log.warning("resume: using the run's saved config; ignoring overrides %s", ignored)
-    if any(o.startswith("trainer.steps=") for o in overrides):
-        saved_cfg.trainer.steps = cfg.trainer.steps
+    for o in applied:
+        key = o.split("=", 1)[0]
+        OmegaConf.update(saved_cfg, key, OmegaConf.select(cfg, key), merge=False)
     saved_cfg.resume = cfg.resume
     added = fill_new_settings(saved_cfg, _composed_as_started(original, cfg))
     if added:
