@@ -28,16 +28,10 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
 
     from f1exp.agents.build import device_of
     from f1exp.evaluation import evaluation_config, run_episodes, summarize
-    from f1exp.evaluation.provenance import ignored_with_checkpoint, provenance
+    from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
 
     hydra = HydraConfig.get() if HydraConfig.initialized() else None
-    if cfg.agent.get("learner") is not None and cfg.checkpoint is not None and hydra:
-        ignored = ignored_with_checkpoint(list(hydra.overrides.task))
-        if ignored:
-            raise ValueError(
-                f"{ignored}: the checkpoint brings its own agent, model and encoder, so these "
-                "overrides would be ignored; drop them (train a new agent to change them)"
-            )
+    refuse_ignored_overrides(cfg)
     device = device_of(cfg)
     cfg = evaluation_config(cfg)
     track, episodes = run_episodes(cfg, device)

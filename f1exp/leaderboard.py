@@ -36,8 +36,9 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
         save_grid_png,
         write_csv,
     )
-    from f1exp.evaluation.provenance import provenance
+    from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
 
+    refuse_ignored_overrides(cfg)
     hydra_cfg = HydraConfig.get() if HydraConfig.initialized() else None
     sim = hydra_cfg.runtime.choices.get("sim") if hydra_cfg else None
     out = Path(cfg.leaderboard.out) if cfg.leaderboard.out is not None else run_dir

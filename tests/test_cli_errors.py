@@ -66,10 +66,11 @@ def test_resume_of_a_missing_run_creates_nothing(tmp_path):
     assert not (tmp_path / "runs").exists()
 
 
-def test_eval_refuses_overrides_a_checkpoint_would_ignore(tmp_path):
+@pytest.mark.parametrize("entry", ["f1exp.evaluate", "f1exp.leaderboard"])
+def test_eval_refuses_overrides_a_checkpoint_would_ignore(tmp_path, entry):
     ckpt = tmp_path / "agent.pt"
     ckpt.write_bytes(b"")  # refused before the file is read
-    done = run("f1exp.evaluate", "agent=dreamer", f"checkpoint={ckpt}", "encoder=cnn_polar",
+    done = run(entry, "agent=dreamer", f"checkpoint={ckpt}", "encoder=cnn_polar",
                "model=size12m", "agent.opt.lr=1", f"hydra.run.dir={tmp_path / 'run'}")  # fmt: skip
     one_line_error(done, "encoder=cnn_polar", "model=size12m", "agent.opt.lr=1")
 

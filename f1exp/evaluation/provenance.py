@@ -28,6 +28,21 @@ def ignored_with_checkpoint(overrides: list[str]) -> list[str]:
     return out
 
 
+def refuse_ignored_overrides(cfg) -> None:
+    """A learned agent evaluated from a checkpoint: refuse command-line overrides of the agent,
+    model or encoder, which the checkpoint's own config would silently replace."""
+    from hydra.core.hydra_config import HydraConfig
+
+    if cfg.agent.get("learner") is None or cfg.checkpoint is None or not HydraConfig.initialized():
+        return
+    ignored = ignored_with_checkpoint(list(HydraConfig.get().overrides.task))
+    if ignored:
+        raise ValueError(
+            f"{ignored}: the checkpoint brings its own agent, model and encoder, so these "
+            "overrides would be ignored; drop them (train a new agent to change them)"
+        )
+
+
 def sha256(path: Path) -> str:
     digest = hashlib.sha256()
     with open(path, "rb") as f:
