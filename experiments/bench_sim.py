@@ -9,17 +9,19 @@ Backends come from conf/sim/<name>.yaml, the car from conf/vehicle/f1tenth.yaml,
 from conf/env/default.yaml (1080 beams, noise off: the backends return exact ranges). Each run
 drives a pure-pursuit controller along the centerline (computed outside the timed calls) and
 counts reset + step + scan per control step; a crash resets at the start, inside the timing.
-Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also times
-f1exp.make_env's full RaceEnv on the oval with smoothed random actions; with `--workers` N > 1, N
-such envs step together in N worker processes (f1exp.envs.vector, as trainer.workers=process), timed
-per wall second for all envs together. The env runs are repeated `--repeats` times, the backends
-interleaved, and the table gives medians, each backend's ratio to the first one named, and to
-f1tenth_gym at the same control rate (REFERENCE.md: 3,500 physics steps/s with a scan at every
-physics step on the 2-core machine, so at a control period T it makes T / 0.01 steps, and scans, per
-control step). `--control-dt` sets sim.control_dt for every backend. A backend `single_track:mujoco`
-is sim=single_track with sim.lidar_caster=mujoco. Rates are given per CPU second of this process
-(steps/s per core: what one core delivers, unaffected by other processes waiting for the same cores)
-and per wall-clock second; the load average is printed.
+Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also
+times f1exp.make_env's full RaceEnv (noise off) driven by the same pure pursuit on Spielberg (the
+oval without it, or with `--env-track oval`); with `--workers` N > 1, N such envs step together
+in N worker processes (f1exp.envs.vector, as trainer.workers=process), timed per wall second for
+all envs together. The env runs are repeated `--repeats` times, the backends interleaved, and
+the table gives medians, each backend's ratio to the first one named, and to f1tenth_gym at the
+same control rate: on Spielberg at 25 Hz its measured 1,195 control steps/s (main 4fdb9c7, its
+own Spielberg map, pure pursuit at 4 m/s, this machine); otherwise REFERENCE.md's 3,500 physics
+steps/s with a scan at every physics step, so at a control period T it makes T / 0.01 steps,
+and scans, per control step. `--control-dt` sets sim.control_dt for every backend. A backend
+`mujoco:mujoco` is sim=mujoco with sim.lidar_caster=mujoco (mj_multiRay). Rates are given per
+CPU second of this process (steps/s per core: what one core delivers, unaffected by other
+processes waiting for the same cores) and per wall-clock second; the load average is printed.
 Not a test.
 """
 
@@ -51,6 +53,10 @@ SCAN_POSES = 40  # poses along the centerline per run
 # each with a scan, at its RK4 timestep (s)
 F1TENTH_GYM_STEPS_PER_S = 3500.0
 F1TENTH_GYM_DT = 0.01
+# f1tenth_gym main 4fdb9c7 side by side on this machine (issue 15): its Spielberg map, one car,
+# 1080 beams, RK4, 25 Hz control (4 physics steps with a scan each), pure pursuit at 4 m/s,
+# median of 15 ten-second runs: control steps/s
+F1TENTH_GYM_SPIELBERG_25HZ = 1195.0
 
 
 class Clock:
@@ -171,26 +177,35 @@ def bench_rays(track, lidar: LidarSensor, args) -> list[tuple]:
 
 def env_overrides(name: str, args) -> list[str]:
     rate = [f"sim.control_dt={args.control_dt}"] if args.control_dt else []
-    return [*sim_config(name)[1], "track=oval", *rate]
+    track = ["track=oval"]
+    if args.env_track == "spielberg":
+        track = ["track=csv", f"track.path={SPIELBERG}"]
+    return [*sim_config(name)[1], *track, "env.lidar.noise_std=0.0", *rate]
 
 
 def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
+    """The full RaceEnv driven by pure pursuit along the centerline at --speed (the steering
+    computed outside the timing), a crash resetting inside it."""
     import f1exp
 
     overrides = env_overrides(name, args)
     if workers > 1:
         return None, bench_workers(overrides, args, workers)
     env = f1exp.make_env(*overrides)
-    rng = np.random.default_rng(0)
-    env.reset(seed=0)
-    action = np.zeros(2, np.float32)
-    clock = Clock()
+    scaler = env.unwrapped.actions
+    wheelbase = float(instantiate(group_option("vehicle", "f1tenth")).wheelbase)
+    speed = 2.0 * (args.speed - scaler.v_min) / (scaler.v_max - scaler.v_min) - 1.0
+    _, info = env.reset(seed=0)
+    s, clock = 0.0, Clock()
     for _ in range(args.steps):
-        action = 0.8 * action + 0.2 * rng.uniform(-1, 1, 2).astype(np.float32)
+        steer, s = pursuit(env.unwrapped.track, info["pose"], s, args.lookahead, wheelbase)
+        action = np.array([steer / scaler.steer_max, speed], np.float32)
         with clock:
-            _, _, terminated, truncated, _ = env.step(action)
+            _, _, terminated, truncated, info = env.step(action)
             if terminated or truncated:
-                env.reset()
+                _, info = env.reset()
+        if terminated or truncated:
+            s = 0.0
     env.close()
     return args.steps / clock.cpu, args.steps / clock.wall
 
@@ -221,16 +236,22 @@ def main() -> None:
     )
     parser.add_argument("--tracks", nargs="+", default=["oval", "spielberg"])
     parser.add_argument("--steps", type=int, default=2000, help="control steps per run")
-    parser.add_argument("--speed", type=float, default=3.0, help="m/s, pure-pursuit target")
+    parser.add_argument("--speed", type=float, default=4.0, help="m/s, pure-pursuit target")
     parser.add_argument("--lookahead", type=float, default=1.0, help="m, pure pursuit")
     parser.add_argument("--ray-geoms", nargs="*", default=["mesh", "box"])
-    parser.add_argument("--env", action="store_true", help="also time f1exp.make_env on the oval")
+    parser.add_argument("--env", action="store_true", help="also time f1exp.make_env")
+    parser.add_argument(
+        "--env-track", choices=["spielberg", "oval"], default="spielberg", help="--env: its track"
+    )
     parser.add_argument("--workers", nargs="+", type=int, default=[1], help="--env: env processes")
     parser.add_argument("--repeats", type=int, default=5, help="--env: runs per figure (median)")
     parser.add_argument(
         "--control-dt", type=float, default=None, help="--env: sim.control_dt (s), all backends"
     )
     args = parser.parse_args()
+    if args.env_track == "spielberg" and not SPIELBERG.is_file():
+        print(f"note: --env runs on the oval: {SPIELBERG} is absent (GPL data, not in the repo)")
+        args.env_track = "oval"
 
     env_cfg = group_option("env", "default")
     env_cfg.lidar.noise_std = 0.0
@@ -270,10 +291,15 @@ def print_env_table(args) -> None:
         for b, w in runs:
             runs[(b, w)].append(bench_env(b, args, w))
     control_dt = float(compose(env_overrides(args.backends[0], args)).sim.control_dt)
-    gym_rate = F1TENTH_GYM_STEPS_PER_S * F1TENTH_GYM_DT / control_dt
+    if args.env_track == "spielberg" and math.isclose(control_dt, 0.04):
+        gym_rate, source = F1TENTH_GYM_SPIELBERG_25HZ, "its Spielberg map, measured side by side"
+    else:  # the physics-step figure of REFERENCE.md: control_dt / dt steps, each with a scan
+        gym_rate = F1TENTH_GYM_STEPS_PER_S * F1TENTH_GYM_DT / control_dt
+        source = "REFERENCE.md's physics-step rate"
     print(
-        f"\nenv (oval), control_dt {control_dt} s; median of {args.repeats} runs; f1tenth_gym "
-        f"at this control rate: {gym_rate:.0f} control steps/s (REFERENCE.md)"
+        f"\nenv ({args.env_track}, pure pursuit at {args.speed} m/s), control_dt {control_dt} s; "
+        f"median of {args.repeats} runs; f1tenth_gym at this control rate: {gym_rate:.0f} "
+        f"control steps/s ({source})"
     )
     head = ("backend", "workers", "cpu st/s", "wall st/s", "wall min-max", "x first", "x f1t_gym")
     print("{:32} {:>7} {:>9} {:>9} {:>13} {:>8} {:>9}".format(*head))

@@ -11,7 +11,10 @@ control_dt: 0.04         # s per env step (25 Hz); a whole multiple of timestep
 integrator: implicitfast # MuJoCo integrator: joint damping and velocity servo implicit
 gravity: 9.81            # m/s^2
 lidar_height: 0.1        # m above the ground (below walls.height)
-lidar_near_range: 5.0    # m: first ray pass's cutoff, a second takes the rest (null: one pass)
+lidar_near_range: 5.0    # m: first mj_multiRay pass's cutoff, a second takes the rest (null: one pass)
+# planar: exact 2-D casting on the shared wall faces (compiled, numba), >10x faster, within
+# 1e-4 m of mujoco's scan; mujoco: mj_multiRay on the shared ray scene (f1exp/sim/lidar_casters.py)
+lidar_caster: planar
 car:
   _target_: f1exp.sim.mujoco_car.CarSpec
   track_width: 0.26      # m between wheel centres (Traxxas-based F1TENTH chassis, approx.)

@@ -20,6 +20,5 @@ speed_gain:              # P speed controller kp = factor * a_max / v_max (or / 
 lidar_height: 0.1        # m above the ground where the beams start (as sim=mujoco)
 lidar_near_range: 5.0    # m: first mj_multiRay pass's cutoff (f1exp.sim.raycast; null: one pass)
 # planar: exact 2-D casting on the shared wall faces (compiled, numba), >10x faster, within
-# 1e-4 m of mujoco's scan;
-# mujoco: mj_multiRay on the shared ray scene, as sim=mujoco
+# 1e-4 m of mujoco's scan; mujoco: mj_multiRay on the shared ray scene (f1exp/sim/lidar_casters.py)
 lidar_caster: planar

@@ -18,7 +18,9 @@ mj_step2 (dynamics of the current state, whose contact sensor then counts the ch
 and integration) and mj_step1 (positions, velocities and contacts of the new state), and the
 last state's contacts are read from the contact list after the loop.
 
-The LiDAR casts against a separate wall-only ray model (scene.RayScene); the car is not in it.
+The LiDAR sees the walls alone, not the car: by default (`lidar_caster=planar`) cast exactly in
+2-D on the wall polylines, as sim=single_track does; `lidar_caster=mujoco` casts mj_multiRay
+against a separate wall-only ray model (scene.RayScene) instead (f1exp.sim.lidar_casters).
 
 Time step: 5 ms (conf) divides the 20, 25 and 40 Hz control periods; over a 100 m run at 5 m/s
 the path differs from a 2 ms run by 4 cm, and the low-speed turning radius by under 0.01 %.
@@ -35,6 +37,7 @@ import numpy as np
 
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState, SimBackend
+from f1exp.sim.lidar_casters import build_caster
 from f1exp.sim.mujoco_car import (
     STEER_JOINTS,
     WHEEL_JOINTS,
@@ -44,7 +47,6 @@ from f1exp.sim.mujoco_car import (
     car_mjcf,
     chassis_inertial,
 )
-from f1exp.sim.raycast import RayCaster
 from f1exp.sim.scene import RayScene, WallSpec, collision_xml
 from f1exp.sim.vehicle import VehicleParams
 
@@ -66,6 +68,7 @@ class MujocoBackend(SimBackend):
         lidar_near_range: float | None,
         walls: WallSpec,
         car: CarSpec,
+        lidar_caster: str = "mujoco",
     ):
         if timestep <= 0 or control_dt <= 0:
             raise ValueError(
@@ -100,9 +103,13 @@ class MujocoBackend(SimBackend):
         )
         self.model = mujoco.MjModel.from_xml_string(xml)
         self.data = mujoco.MjData(self.model)
-        self.rays = RayScene(wall_lines, walls)
-        self._caster = RayCaster(
-            self.rays.model, self.rays.data, lidar, lidar_height, lidar_near_range
+        self._caster = build_caster(
+            lidar_caster,
+            wall_lines,
+            lambda: RayScene(wall_lines, walls),
+            lidar,
+            lidar_height,
+            lidar_near_range,
         )
         m = self.model
         self._q = {j: m.joint(j).qposadr[0] for j in ("x", "y", "z", "yaw", *STEER_JOINTS)}

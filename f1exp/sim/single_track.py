@@ -30,8 +30,7 @@ from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState, SimBackend
 from f1exp.sim.controllers import SpeedController, SteeringController, SteeringDelay
 from f1exp.sim.dynamics import SingleTrackModel
-from f1exp.sim.planar_rays import PlanarRayCaster
-from f1exp.sim.raycast import RayCaster
+from f1exp.sim.lidar_casters import build_caster
 from f1exp.sim.scene import WallScene, WallSpec
 from f1exp.sim.vehicle import VehicleParams
 
@@ -90,19 +89,14 @@ class SingleTrackBackend(SimBackend):
         self.delay = SteeringDelay(int(steer_delay_steps))
         spec = walls if isinstance(walls, WallSpec) else WallSpec(**walls)
         self.scene = WallScene([track.left_wall, track.right_wall], spec, vehicle.footprint)
-        if lidar_caster == "mujoco":
-            self.rays = RayCaster(
-                self.scene.rays.model,
-                self.scene.rays.data,
-                lidar,
-                float(lidar_height),
-                lidar_near_range,
-            )
-        elif lidar_caster == "planar":
-            walls_xy = [track.left_wall, track.right_wall]
-            self.rays = PlanarRayCaster(walls_xy, lidar)
-        else:
-            raise ValueError(f"sim.lidar_caster must be 'mujoco' or 'planar', got {lidar_caster!r}")
+        self.rays = build_caster(
+            lidar_caster,
+            [track.left_wall, track.right_wall],
+            lambda: self.scene.rays,
+            lidar,
+            lidar_height,
+            lidar_near_range,
+        )
         self._lr = vehicle.lr
         self._s = (0.0,) * 7
         self._collision = False

@@ -3,8 +3,8 @@
 LiDAR: the same pose on the same track gives the same scan (noise off) within 1 cm per beam.
 Both backends cast against the same ray scene from the same sensor point: measured max error
 over 20 random poses 8e-13 m on the oval, 2e-13 m on Spielberg. The single-track backend's
-planar caster (sim.lidar_caster=planar) against sim=mujoco's mj_multiRay: 3e-5 m and 9e-5 m
-(MuJoCo stores mesh vertices in float32).
+planar caster (sim.lidar_caster=planar, the default of both backends) against mj_multiRay
+(sim.lidar_caster=mujoco): 3e-5 m and 9e-5 m (MuJoCo stores mesh vertices in float32).
 
 Trajectories: the same open-loop slalom, steering SLALOM_AMPLITUDE * cos(2 pi t / SLALOM_PERIOD)
 at a constant target speed, started at that speed, for 5 s on a 10 m wide straight, differs
@@ -49,12 +49,11 @@ def poses_along(track, count, rng):
     return poses
 
 
-def scan_error(*track_overrides, caster):
+def scan_error(*track_overrides, sim, caster):
+    """Max beam difference of `sim` with `caster` from sim=mujoco's mj_multiRay."""
     envs = [
-        f1exp.make_env("sim=mujoco", *track_overrides, *NO_NOISE),
-        f1exp.make_env(
-            "sim=single_track", f"sim.lidar_caster={caster}", *track_overrides, *NO_NOISE
-        ),
+        f1exp.make_env("sim=mujoco", "sim.lidar_caster=mujoco", *track_overrides, *NO_NOISE),
+        f1exp.make_env(f"sim={sim}", f"sim.lidar_caster={caster}", *track_overrides, *NO_NOISE),
     ]
     poses = poses_along(envs[0].track, 20, np.random.default_rng(0))
     a, b = (scans(e, poses) for e in envs)
@@ -63,15 +62,18 @@ def scan_error(*track_overrides, caster):
     return np.abs(a - b).max()
 
 
-@pytest.mark.parametrize("caster", ["mujoco", "planar"])
-def test_same_pose_same_scan_on_the_oval(caster):
-    assert scan_error("track=oval", caster=caster) <= 0.01
+CASTERS = [("single_track", "mujoco"), ("single_track", "planar"), ("mujoco", "planar")]
 
 
-@pytest.mark.parametrize("caster", ["mujoco", "planar"])
-def test_same_pose_same_scan_on_a_real_circuit(real_tracks, caster):
+@pytest.mark.parametrize(("sim", "caster"), CASTERS)
+def test_same_pose_same_scan_on_the_oval(sim, caster):
+    assert scan_error("track=oval", sim=sim, caster=caster) <= 0.01
+
+
+@pytest.mark.parametrize(("sim", "caster"), CASTERS)
+def test_same_pose_same_scan_on_a_real_circuit(real_tracks, sim, caster):
     path = real_tracks / "Spielberg_centerline.csv"
-    assert scan_error("track=csv", f"track.path={path}", caster=caster) <= 0.01
+    assert scan_error("track=csv", f"track.path={path}", sim=sim, caster=caster) <= 0.01
 
 
 def slalom(sim, speed):
