@@ -100,7 +100,8 @@ def main() -> None:
 
     rows = []
     for name, model in models.items():
-        cfg = OmegaConf.create({"agent": agent_cfg, "model": model, "encoder": encoder_cfg})
+        # the whole composed config, so the agent's interpolations (${checkpoint}...) resolve
+        cfg = OmegaConf.merge(base, {"agent": agent_cfg, "model": model, "encoder": encoder_cfg})
         torch.manual_seed(0)
         agent = build_agent(cfg, obs_space, act_space, "cpu")
         counts = agent.param_counts()
