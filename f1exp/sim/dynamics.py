@@ -19,14 +19,16 @@ beta_hat, f1tenth_gym mixes in the state's beta), so the ST model takes over at 
 with consistent values. The kinematic form at the CoG moves the rear axle exactly as the
 rear-axle kinematic model: it turns on radius L / tan(delta).
 
-Everything is plain Python floats: at 7 states the per-operation overhead of numpy arrays costs
-more than the arithmetic (measured: see the module's tests and experiments/bench_*.py).
+The right-hand sides and the RK4 step are compiled with numba (as f1tenth_gym compiles its
+model; cached beside this file, `cache=True`) on plain floats: at 7 states numpy arrays cost more
+per operation than the arithmetic, and interpreted Python made RK4 a third of the env step.
 """
 
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from f1exp.sim.vehicle import VehicleParams
@@ -50,7 +52,15 @@ class SingleTrackModel:
         # Factors of the ST yaw and slip equations (CommonRoad ST, f1tenth_gym single_track.py).
         self._yaw_k = p.mu * p.m / (p.I * p.wheelbase)
         self._slip_k = p.mu / p.wheelbase
-        self._limits = (p.s_min, p.s_max, p.sv_min, p.sv_max, p.v_min, p.v_max, p.v_switch, p.a_max)
+        # Everything the compiled right-hand side reads, in _PARAMS order.
+        self._params = tuple(
+            float(v)
+            for v in (
+                self._L, self._lr_over_L, self._yaw_k, self._slip_k, p.lf, p.lr, p.h, p.C_Sf,
+                p.C_Sr, p.s_min, p.s_max, p.sv_min, p.sv_max, p.v_min, p.v_max, p.v_switch,
+                p.a_max, self.kinematic_below,
+            )
+        )  # fmt: skip
 
     # -- input constraints -----------------------------------------------------------------
     def steer_rate_limit(self, delta: float, sv: float) -> float:
@@ -66,99 +76,24 @@ class SingleTrackModel:
         upper = p.a_max * p.v_switch / v if v > p.v_switch else p.a_max
         return min(max(a, -p.a_max), upper)
 
-    # -- right-hand sides ------------------------------------------------------------------
+    # -- right-hand sides and integration (compiled functions below) ----------------------
     def kinematic(self, s: State, sv: float, a: float) -> State:
         """Kinematic single-track derivative at the CoG (constrained inputs sv, a)."""
-        _, _, delta, v, psi, _, _ = s
-        L, k = self._L, self._lr_over_L
-        tan_d = math.tan(delta)
-        beta = math.atan(k * tan_d)
-        cos_b = math.cos(beta)
-        sec2_d = 1.0 / (math.cos(delta) ** 2)
-        beta_dot = k * sec2_d * sv / (1.0 + (k * tan_d) ** 2)
-        # d/dt of the kinematic yaw rate v cos(beta) tan(delta) / L
-        r_dot = (
-            a * cos_b * tan_d - v * math.sin(beta) * tan_d * beta_dot + v * cos_b * sec2_d * sv
-        ) / L
-        return (
-            v * math.cos(psi + beta),
-            v * math.sin(psi + beta),
-            sv,
-            a,
-            v * cos_b * tan_d / L,
-            r_dot,
-            beta_dot,
-        )
+        return _kinematic(s, sv, a, self._params)
 
     def dynamic(self, s: State, sv: float, a: float) -> State:
         """ST derivative with linear tyres and longitudinal load transfer (needs v > 0)."""
-        _, _, delta, v, psi, r, beta = s
-        p = self.vehicle
-        lf, lr, h = p.lf, p.lr, p.h
-        # Normal-load terms: g lr - a h (front axle), g lf + a h (rear axle), times m / L.
-        glr = GRAVITY * lr - a * h
-        glf = GRAVITY * lf + a * h
-        front = p.C_Sf * glr
-        rear = p.C_Sr * glf
-        r_v = r / v
-        r_dot = self._yaw_k * (
-            lf * front * delta
-            + (lr * rear - lf * front) * beta
-            - (lf * lf * front + lr * lr * rear) * r_v
-        )
-        beta_dot = (self._slip_k / v) * (
-            front * delta - (rear + front) * beta + (rear * lr - front * lf) * r_v
-        ) - r
-        return (v * math.cos(psi + beta), v * math.sin(psi + beta), sv, a, r, r_dot, beta_dot)
+        return _dynamic(s, sv, a, self._params)
 
     def derivatives(self, s: State, sv: float, a: float) -> State:
-        """Constrained right-hand side: kinematic below `kinematic_below`, ST above.
+        """Constrained right-hand side: kinematic below `kinematic_below`, ST above."""
+        return _derivatives(s, sv, a, self._params)
 
-        The constraints are those of `steer_rate_limit` and `accel_limit`, inlined: this runs
-        four times per physics step."""
-        delta, v = s[2], s[3]
-        s_min, s_max, sv_min, sv_max, v_min, v_max, v_switch, a_max = self._limits
-        if (delta <= s_min and sv <= 0.0) or (delta >= s_max and sv >= 0.0):
-            sv = 0.0
-        elif sv < sv_min:
-            sv = sv_min
-        elif sv > sv_max:
-            sv = sv_max
-        if (v <= v_min and a <= 0.0) or (v >= v_max and a >= 0.0):
-            a = 0.0
-        else:
-            upper = a_max * v_switch / v if v > v_switch else a_max
-            a = upper if a > upper else (-a_max if a < -a_max else a)
-        if v < self.kinematic_below:
-            return self.kinematic(s, sv, a)
-        return self.dynamic(s, sv, a)
-
-    # -- integration -----------------------------------------------------------------------
     def rk4(self, s: State, sv: float, a: float, dt: float) -> State:
         """One classical Runge-Kutta step with the inputs held (constraints re-applied at every
         stage, as CommonRoad and f1tenth_gym); the steering angle is kept inside its limits,
         which a stage taken from inside the limits can overshoot by up to sv_max * dt."""
-        f = self.derivatives
-        x, y, d, v, psi, r, b = s
-        h2 = 0.5 * dt
-        k1 = f(s, sv, a)
-        k2 = f(
-            (x + h2 * k1[0], y + h2 * k1[1], d + h2 * k1[2], v + h2 * k1[3],
-             psi + h2 * k1[4], r + h2 * k1[5], b + h2 * k1[6]), sv, a,
-        )  # fmt: skip
-        k3 = f(
-            (x + h2 * k2[0], y + h2 * k2[1], d + h2 * k2[2], v + h2 * k2[3],
-             psi + h2 * k2[4], r + h2 * k2[5], b + h2 * k2[6]), sv, a,
-        )  # fmt: skip
-        k4 = f(
-            (x + dt * k3[0], y + dt * k3[1], d + dt * k3[2], v + dt * k3[3],
-             psi + dt * k3[4], r + dt * k3[5], b + dt * k3[6]), sv, a,
-        )  # fmt: skip
-        h6 = dt / 6.0
-        out = [s[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) for i in range(7)]
-        p = self.vehicle
-        out[2] = min(max(out[2], p.s_min), p.s_max)
-        return tuple(out)
+        return _rk4(s, sv, a, dt, self._params)
 
     def rk4_amplification(self, dt: float) -> float:
         """Largest RK4 amplification factor of the ST model's lateral (yaw rate, slip) modes.
@@ -191,3 +126,99 @@ class SingleTrackModel:
         """(beta, r) that the kinematic model implies for this steering angle and speed."""
         beta = math.atan(self._lr_over_L * math.tan(delta))
         return beta, v * math.cos(beta) * math.tan(delta) / self._L
+
+
+# -- compiled maths --------------------------------------------------------------------------
+# p = SingleTrackModel._params: (L, lr / L, yaw factor mu m / (I L), slip factor mu / L, lf, lr,
+# h, C_Sf, C_Sr, s_min, s_max, sv_min, sv_max, v_min, v_max, v_switch, a_max, kinematic_below)
+
+
+@numba.njit(cache=True)
+def _kinematic(s, sv, a, p):
+    delta, v, psi = s[2], s[3], s[4]
+    L, k = p[0], p[1]
+    tan_d = math.tan(delta)
+    beta = math.atan(k * tan_d)
+    cos_b = math.cos(beta)
+    sec2_d = 1.0 / (math.cos(delta) ** 2)
+    beta_dot = k * sec2_d * sv / (1.0 + (k * tan_d) ** 2)
+    # d/dt of the kinematic yaw rate v cos(beta) tan(delta) / L
+    r_dot = (
+        a * cos_b * tan_d - v * math.sin(beta) * tan_d * beta_dot + v * cos_b * sec2_d * sv
+    ) / L
+    return (
+        v * math.cos(psi + beta),
+        v * math.sin(psi + beta),
+        sv,
+        a,
+        v * cos_b * tan_d / L,
+        r_dot,
+        beta_dot,
+    )
+
+
+@numba.njit(cache=True)
+def _dynamic(s, sv, a, p):
+    delta, v, psi, r, beta = s[2], s[3], s[4], s[5], s[6]
+    yaw_k, slip_k, lf, lr, h, c_sf, c_sr = p[2], p[3], p[4], p[5], p[6], p[7], p[8]
+    # Normal-load terms: g lr - a h (front axle), g lf + a h (rear axle), times m / L.
+    front = c_sf * (GRAVITY * lr - a * h)
+    rear = c_sr * (GRAVITY * lf + a * h)
+    r_v = r / v
+    r_dot = yaw_k * (
+        lf * front * delta
+        + (lr * rear - lf * front) * beta
+        - (lf * lf * front + lr * lr * rear) * r_v
+    )
+    beta_dot = (slip_k / v) * (
+        front * delta - (rear + front) * beta + (rear * lr - front * lf) * r_v
+    ) - r
+    return (v * math.cos(psi + beta), v * math.sin(psi + beta), sv, a, r, r_dot, beta_dot)
+
+
+@numba.njit(cache=True)
+def _derivatives(s, sv, a, p):
+    """The input constraints of `steer_rate_limit` and `accel_limit`, then the model."""
+    delta, v = s[2], s[3]
+    s_min, s_max, sv_min, sv_max = p[9], p[10], p[11], p[12]
+    v_min, v_max, v_switch, a_max = p[13], p[14], p[15], p[16]
+    if (delta <= s_min and sv <= 0.0) or (delta >= s_max and sv >= 0.0):
+        sv = 0.0
+    elif sv < sv_min:
+        sv = sv_min
+    elif sv > sv_max:
+        sv = sv_max
+    if (v <= v_min and a <= 0.0) or (v >= v_max and a >= 0.0):
+        a = 0.0
+    else:
+        upper = a_max * v_switch / v if v > v_switch else a_max
+        a = upper if a > upper else (-a_max if a < -a_max else a)
+    if v < p[17]:
+        return _kinematic(s, sv, a, p)
+    return _dynamic(s, sv, a, p)
+
+
+@numba.njit(cache=True)
+def _stage(s, k, h):
+    return (s[0] + h * k[0], s[1] + h * k[1], s[2] + h * k[2], s[3] + h * k[3],
+            s[4] + h * k[4], s[5] + h * k[5], s[6] + h * k[6])  # fmt: skip
+
+
+@numba.njit(cache=True)
+def _rk4(s, sv, a, dt, p):
+    k1 = _derivatives(s, sv, a, p)
+    k2 = _derivatives(_stage(s, k1, 0.5 * dt), sv, a, p)
+    k3 = _derivatives(_stage(s, k2, 0.5 * dt), sv, a, p)
+    k4 = _derivatives(_stage(s, k3, dt), sv, a, p)
+    h6 = dt / 6.0
+    delta = s[2] + h6 * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2])
+    delta = min(max(delta, p[9]), p[10])
+    return (
+        s[0] + h6 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
+        s[1] + h6 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
+        delta,
+        s[3] + h6 * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3]),
+        s[4] + h6 * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4]),
+        s[5] + h6 * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5]),
+        s[6] + h6 * (k1[6] + 2.0 * (k2[6] + k3[6]) + k4[6]),
+    )
