@@ -150,6 +150,7 @@ def test_the_best_evaluation_is_kept_and_drives(smoke_run, tmp_path):
 
     best = torch.load(smoke_run / "best.pt", weights_only=True)
     assert "replay" not in best and best["evaluation"]["mean_progress"] >= 0
+    assert best["counters"]["seconds"] > 0  # its own training time, taken when it was saved
     evals = [e.value for e in scalars(smoke_run).Scalars("eval/progress")]
     assert best["evaluation"]["mean_progress"] == pytest.approx(max(evals), rel=1e-6)
     run([sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke",

@@ -123,7 +123,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     best = None  # the best evaluation so far: its agent is best.pt
 
     def checkpoint() -> None:
-        counters.seconds = seconds_before + time.time() - started
+        counters.seconds = training_seconds()
         save_run(run_dir / "checkpoint.pt", cfg, agent, replay, ratio, counters)
         checkpoint_timer.last = checkpoint_timer.clock()
 
@@ -132,12 +132,17 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         summary = evaluator(step, logger)
         if better(summary, best):
             best = summary
+            counters.seconds = training_seconds()  # best.pt's own time, not the last checkpoint's
             save_best(run_dir / "best.pt", cfg, agent, counters, summary)
         return summary
 
     first_lap_step = None
     final = {}
     started, seconds_before = time.time(), counters.seconds
+
+    def training_seconds() -> float:  # over every session of the run
+        return seconds_before + time.time() - started
+
     with StopOnSignal(list(t.stop_signals)) as stop:  # finish the step, checkpoint, stop
         try:
             while counters.step < int(t.steps) and not stop:
@@ -168,7 +173,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                     final = evaluate(step)
                     if first_lap_step is None and final["total_laps"] > 0:
                         first_lap_step = step
-                        minutes = (seconds_before + time.time() - started) / 60
+                        minutes = training_seconds() / 60
                         log.info(
                             "first collision-free eval lap at step %d (%.1f min)", step, minutes
                         )
