@@ -5,8 +5,8 @@ run eagerly, Python and the dispatcher cost more than the arithmetic (0.37 ms ag
 traced and frozen on the 2-core development machine). Tracing runs those same modules once and
 records their ops; freezing folds the weights in as constants (and with them every cast and
 transpose of a weight), so the graph computes exactly what the eager readout does (checked in
-tests/dreamer/test_policy_frozen.py) without the overhead. The weights are baked in: only for an
-agent that no longer learns (a loaded checkpoint), never for the one being trained.
+tests/dreamer/test_policy_equivalence.py) without the overhead. The weights are baked in: only
+for an agent that no longer learns (a loaded checkpoint), never for the one being trained.
 """
 
 from __future__ import annotations
