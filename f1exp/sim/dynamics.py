@@ -52,7 +52,7 @@ class SingleTrackModel:
         # Factors of the ST yaw and slip equations (CommonRoad ST, f1tenth_gym single_track.py).
         self._yaw_k = p.mu * p.m / (p.I * p.wheelbase)
         self._slip_k = p.mu / p.wheelbase
-        # Everything the compiled right-hand side reads, in _PARAMS order.
+        # Everything the compiled functions read, in the order listed above them (bottom).
         self._params = tuple(
             float(v)
             for v in (

@@ -66,9 +66,9 @@ class MujocoBackend(SimBackend):
         gravity: float,
         lidar_height: float,
         lidar_near_range: float | None,
+        lidar_caster: str,
         walls: WallSpec,
         car: CarSpec,
-        lidar_caster: str = "mujoco",
     ):
         if timestep <= 0 or control_dt <= 0:
             raise ValueError(

@@ -1,10 +1,10 @@
 """sim=single_track: the CommonRoad single-track model on the MuJoCo backend's walls.
 
-One geometry, two dynamics: walls, LiDAR and contacts come from the shared scene
-(f1exp.sim.scene.WallScene: the same wall geoms the MuJoCo backend builds, mj_multiRay scans
-through f1exp.sim.raycast.RayCaster, a footprint box for contacts); only the car's motion
-differs. `lidar_caster=planar` casts the same road-side wall faces in 2-D instead
-(f1exp.sim.planar_rays, compiled: the same ranges to float32 precision, >10x faster). Per
+One geometry, two dynamics: walls and contacts come from the shared scene
+(f1exp.sim.scene.WallScene: the same wall geoms the MuJoCo backend builds, a footprint box for
+contacts) and the LiDAR from the same caster as sim=mujoco (f1exp.sim.lidar_casters: by default
+`lidar_caster=planar`, the road-side wall faces cast exactly in 2-D; `mujoco`, mj_multiRay on
+the scene's ray model); only the car's motion differs. Per
 control period (`control_dt`) the held targets pass f1tenth_gym's steering delay and controllers
 (f1exp.sim.controllers) at every physics step of `dt`, and the ST model (f1exp.sim.dynamics)
 advances one RK4 step.
