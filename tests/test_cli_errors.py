@@ -66,7 +66,7 @@ def test_resume_of_a_missing_run_creates_nothing(tmp_path):
     assert not (tmp_path / "runs").exists()
 
 
-@pytest.mark.parametrize("entry", ["f1exp.evaluate", "f1exp.leaderboard"])
+@pytest.mark.parametrize("entry", ["f1exp.evaluate", "f1exp.leaderboard", "f1exp.ros.drive"])
 def test_eval_refuses_overrides_a_checkpoint_would_ignore(tmp_path, entry):
     ckpt = tmp_path / "agent.pt"
     ckpt.write_bytes(b"")  # refused before the file is read

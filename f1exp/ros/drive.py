@@ -82,6 +82,9 @@ def set_priority(nice) -> None:
 
 def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -> None:
     """Drive until `should_stop()` (default: SIGINT or SIGTERM)."""
+    from f1exp.evaluation.provenance import refuse_ignored_overrides
+
+    refuse_ignored_overrides(cfg)  # before the transport: a wrong command line starts nothing
     set_priority(cfg.ros.driver.nice)
     settings = ros_settings(cfg.ros)
     transport = make_transport(
