@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 from machine import cpu_model  # experiments/machine.py: run as a script from here
+from synthetic import random_batch  # experiments/synthetic.py
 
 REPO = Path(__file__).resolve().parents[1]
 ENCODERS = ["mlp", "cnn_polar", "cnn_bev", "conv1d"]
@@ -74,12 +75,7 @@ def measure(name: str, args: argparse.Namespace, torch, act_space) -> tuple:
         overrides.append(f"encoder/decoder={args.decoder}")
     cfg = compose(overrides)
     space = observation_space(int(cfg.env.lidar.beams), int(cfg.env.lidar.downsample))
-    gen = torch.Generator().manual_seed(0)
-    batch = {k: torch.rand(B, T, *s.shape, generator=gen) for k, s in space.spaces.items()}
-    batch["action"] = torch.rand(B, T, 2, generator=gen) * 2 - 1
-    batch["reward"] = torch.randn(B, T, generator=gen)
-    batch["is_first"] = torch.rand(B, T, generator=gen) < 0.01
-    batch["is_terminal"] = torch.rand(B, T, generator=gen) < 0.005
+    batch = random_batch(space, B, T)
     torch.manual_seed(0)
     agent = build_agent(cfg, space, act_space, "cpu")
     encoder = agent.wm.encoder
@@ -88,7 +84,7 @@ def measure(name: str, args: argparse.Namespace, torch, act_space) -> tuple:
     raster_t = None
     if raster is not None:
         raster_t = timed(lambda: raster(flat["lidar"]), args.warmup, args.repeats)
-    weights = torch.randn(B * T, encoder.out_dim, generator=gen)
+    weights = torch.randn(B * T, encoder.out_dim, generator=torch.Generator().manual_seed(1))
 
     def encoder_step():
         encoder.zero_grad(set_to_none=True)

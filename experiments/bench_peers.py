@@ -34,6 +34,7 @@ import time
 from pathlib import Path
 
 from machine import cpu_model  # experiments/machine.py: run as a script from here
+from synthetic import random_batch  # experiments/synthetic.py
 
 REPO = Path(__file__).resolve().parents[1]
 DRIVER = Path(__file__).resolve().parent / "peers" / "sheeprl_driver.py"
@@ -144,12 +145,7 @@ def main() -> None:
     act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
     base = compose(["agent=dreamer", "encoder=mlp"])
     B, T = args.batch, args.length
-    gen = torch.Generator().manual_seed(0)
-    batch = {k: torch.rand(B, T, *s.shape, generator=gen) for k, s in obs_space.spaces.items()}
-    batch["action"] = torch.rand(B, T, 2, generator=gen) * 2 - 1
-    batch["reward"] = torch.randn(B, T, generator=gen)
-    batch["is_first"] = torch.rand(B, T, generator=gen) < 0.01  # as the driver's P_FIRST
-    batch["is_terminal"] = torch.rand(B, T, generator=gen) < 0.005  # and P_TERMINAL
+    batch = random_batch(obs_space, B, T)
 
     def time_ours(agent) -> list[float]:
         for _ in range(args.warmup):

@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 from machine import cpu_model  # experiments/machine.py: run as a script from here
+from synthetic import random_batch  # experiments/synthetic.py
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -91,12 +92,7 @@ def main() -> None:
         )
 
     B, T = args.batch, args.length
-    gen = torch.Generator().manual_seed(0)
-    batch = {k: torch.rand(B, T, *s.shape, generator=gen) for k, s in obs_space.spaces.items()}
-    batch["action"] = torch.rand(B, T, 2, generator=gen) * 2 - 1
-    batch["reward"] = torch.randn(B, T, generator=gen)
-    batch["is_first"] = torch.rand(B, T, generator=gen) < 0.01
-    batch["is_terminal"] = torch.rand(B, T, generator=gen) < 0.005
+    batch = random_batch(obs_space, B, T)
 
     rows = []
     for name, model in models.items():

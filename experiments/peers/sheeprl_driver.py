@@ -18,10 +18,11 @@ import json
 import os
 import sys
 import time
+from pathlib import Path
 
-# Probabilities of episode starts and terminations in the synthetic batch (as in
-# experiments/bench_train.py's batch for our agent).
-P_FIRST, P_TERMINAL = 0.01, 0.005
+# The rates of episode starts and ends of our side's batch (a plain file, no f1exp import)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from synthetic import P_FIRST, P_TERMINAL  # noqa: E402  (experiments/synthetic.py)
 
 
 def parse_args() -> argparse.Namespace:
