@@ -1,5 +1,5 @@
-"""An exact 2-D LiDAR over the wall polylines, compiled with numba: the fast option of
-sim=single_track.
+"""An exact 2-D LiDAR over the wall polylines, compiled with numba: the default caster of
+sim=mujoco and sim=single_track (`sim.lidar_caster=planar`, f1exp.sim.lidar_casters).
 
 Walls are vertical and beams horizontal, so a beam's range is where it first crosses a wall
 polyline in the plane: the same road-side faces the shared MuJoCo ray scene is built from
@@ -15,7 +15,8 @@ segment:
 The loop is compiled (numba, as f1tenth_gym compiles its scan): per 1080-beam scan on the
 2-core machine (experiments/bench_sim.py) 0.028 ms on the oval and 0.044 ms on Spielberg,
 against 0.13 and 0.32 ms for the same algorithm in numpy (whose cost was the per-call overhead
-of about 50 array operations) and 0.52 / 0.71 ms for the two-pass mj_multiRay of sim=mujoco.
+of about 50 array operations) and 0.52 / 0.71 ms for the two-pass mj_multiRay
+(`sim.lidar_caster=mujoco`).
 The compiled code is cached beside this file (numba `cache=True`): the first scan on a fresh
 checkout compiles for about 2 s, later processes load it.
 """
