@@ -167,7 +167,7 @@ class RSSM(nn.Module):
         new = torch.lerp(
             deter, cand.transpose(0, 1).to(deter.dtype), update.transpose(0, 1).to(deter.dtype)
         )
-        return new.view(-1, self.deter)
+        return new.reshape(-1, self.deter)
 
     def posterior_probs(self, deter: torch.Tensor, token_part: torch.Tensor) -> torch.Tensor:
         x = self.post_deter(deter, token_part)
