@@ -66,8 +66,12 @@ opt:
   max_norm: 100.0       # clip: global_norm threshold (an alternative; the reference uses AGC)
 compute_dtype: bfloat16 # imagination + actor-critic matmuls (reference: bfloat16 compute, float32
                         # parameters) | float32; the world model's B-row filter stays float32
-compile: false          # torch.compile the RSSM loop bodies: ~25 % faster updates on CPU after
-                        # ~40 s of compiling; worth it for long runs (f1exp/dreamer/rssm.py)
+compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm.py): 1.4-1.7x faster
+                        # updates on CPU (experiments/results/bench_peers.txt); compiling takes
+                        # ~40 s the first time, ~7 s from the on-disk cache (~/.cache/f1exp)
+compile_after: 50       # updates run eagerly before compiling (short runs and tests never compile)
+compile_mlps: false     # also compile every MLP (encoder, decoder, heads) for the update: pays at
+                        # 256 units (~15 % at bench_peers' XS), not at the cpu preset's 64; +15-25 s
 cpu_memory:             # glibc malloc keeps freed memory (f1exp/dreamer/cpu_memory.py), CPU only
   retain: true
   mmap_threshold: 1073741824   # bytes: allocations below come from the heap

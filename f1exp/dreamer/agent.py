@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import gymnasium as gym
@@ -14,10 +16,13 @@ from torch import nn
 
 from .behavior import ActorCritic
 from .cpu_memory import retain_freed_memory
+from .nets import MLP
 from .optim import LaProp, count_params
 from .settings import node, settings
 from .world_model import WorldModel
 
+# torch.compile's cache (inductor's compiled graphs): persistent, instead of its default in /tmp.
+COMPILE_CACHE = Path.home() / ".cache" / "f1exp" / "torchinductor"
 COMPUTE_DTYPES = {"float32": torch.float32, "bfloat16": torch.bfloat16}
 
 
@@ -63,7 +68,10 @@ class DreamerAgent:
                 f"{sorted(COMPUTE_DTYPES)}"
             )
         self.compute_dtype = COMPUTE_DTYPES[agent.compute_dtype]
-        self.wm.rssm.compile_steps(agent.compile)
+        if int(agent.compile_after) < 0:
+            raise ValueError(f"agent.compile_after must be >= 0, got {agent.compile_after}")
+        self.compiled = False
+        self.compile_seconds = 0.0  # wall clock of the first compiled update (compile + run)
         m = agent.cpu_memory
         if self.device.type == "cpu" and m.retain:
             retain_freed_memory(m.mmap_threshold, m.trim_threshold, m.top_pad)
@@ -156,6 +164,7 @@ class DreamerAgent:
         If an input, the loss or a gradient is not finite, nothing is updated (weights, optimiser
         moments, return statistics, slow critic) and train/nonfinite_skips counts it."""
         start = time.perf_counter()
+        compiling = self._compile_due()
         batch = self._to_device(batch)
         self.modules.train()
         wm_loss, metrics, (deter, stoch, feat) = self.wm.loss(batch)
@@ -192,7 +201,26 @@ class DreamerAgent:
         out["train/nonfinite_skips"] = float(self.nonfinite_skips)
         out["train/updates"] = float(self.updates)
         out["train/step_seconds"] = time.perf_counter() - start
+        if compiling:
+            self.compile_seconds = out["train/step_seconds"]
+        if self.compiled:
+            out["train/compile_seconds"] = self.compile_seconds
         return out
+
+    def _compile_due(self) -> bool:
+        """Switch the RSSM loop bodies to torch.compile once `compile_after` updates have run
+        eagerly (agent.compile), so that short runs and tests never wait for the compiler.
+        Compiled kernels are cached on disk (COMPILE_CACHE) for the next run of the same shapes."""
+        if self.compiled or not self.cfg.compile or self.updates < self.cfg.compile_after:
+            return False
+        os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(COMPILE_CACHE))
+        self.wm.rssm.compile_steps(True)
+        if self.cfg.compile_mlps:
+            for module in self.modules.modules():
+                if isinstance(module, MLP):
+                    module.compile_training(True)
+        self.compiled = True
+        return True
 
     # ----- checkpoints -----
     def state_dict(self, with_optimizer: bool = True) -> dict:

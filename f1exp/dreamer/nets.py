@@ -9,6 +9,8 @@ multiplies by the block count); we do the same.
 
 from __future__ import annotations
 
+import functools
+
 import torch
 import torch.nn.functional as F
 from torch import nn
@@ -191,3 +193,16 @@ class MLP(nn.Sequential):
             ]
         super().__init__(*mods)
         self.out_dim = units if layers else inp
+        self._compiled = None
+
+    def compile_training(self, enabled: bool) -> None:
+        """torch.compile this MLP for the update (agent.compile): Linear -> Norm -> act and its
+        backward become fused kernels around the matmuls. Batch sizes are symbolic (one graph
+        for the update's many row counts); acting, without gradients, stays eager."""
+        forward = functools.partial(nn.Sequential.forward, self)
+        self._compiled = torch.compile(forward, dynamic=True) if enabled else None
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if self._compiled is not None and torch.is_grad_enabled():
+            return self._compiled(x)
+        return super().forward(x)
