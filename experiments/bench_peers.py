@@ -12,8 +12,11 @@ subprocess: experiments/peers/sheeprl_driver.py, which uses sheeprl's build_agen
 Sizes: sheeprl's algo presets XS and S against our model presets of about as many parameters:
 the peers' small shape of bench_train.py's docstring on conf/model/cpu.yaml, and size12m. Ours
 runs at equal algorithmic work (agent.imag_last=0: imagination from every replayed state, as
-sheeprl and the reference do) in float32 and bfloat16, and at our default (imag_last=32: only the
-last 32 of the 64 replayed states start an imagined trajectory, in bfloat16).
+sheeprl and the reference do) in float32 eager and compiled (agent.compile, the RSSM loop bodies),
+bfloat16 compiled, bfloat16 with every MLP compiled too (agent.compile_mlps), and at our default
+(imag_last=32: only the last 32 of the 64 replayed states start an imagined trajectory; bfloat16,
+compiled). The first warm-up update of a compiled setting compiles (from inductor's on-disk
+cache when an earlier run compiled the same shapes); its seconds are the "compile s" column.
 
 Repeats are interleaved (ours, sheeprl, sheeprl, ours, ...), each with --warmup untimed updates
 and --updates timed ones; the table gives medians (and minima) over every timed update and the
@@ -43,11 +46,15 @@ SHEEPRL = "0.8.4"
 # XS: the peers' small shape of bench_train.py's docstring.
 PEERS_SMALL = "deter=256 hidden=256 classes=16 units=256 enc_units=256 dec_units=256".split()
 OURS = {"XS": ("cpu", PEERS_SMALL), "S": ("size12m", [])}
-# Our agent settings: (label, overrides of conf/agent/dreamer.yaml).
+# Our agent settings: (label, overrides of conf/agent/dreamer.yaml). Compiled ones compile at
+# their first warm-up update (compile_after=0); the table reports that update's seconds.
+EQUAL = ["imag_last=0"]  # equal algorithmic work: imagination from every replayed state
 SETTINGS = [
-    ("ours f32, imag_last=0", ["imag_last=0", "compute_dtype=float32"]),
-    ("ours bf16, imag_last=0", ["imag_last=0", "compute_dtype=bfloat16"]),
-    ("ours default", []),  # imag_last=32, bfloat16
+    ("ours f32, eager", [*EQUAL, "compute_dtype=float32", "compile=false"]),
+    ("ours f32, compiled", [*EQUAL, "compute_dtype=float32", "compile_after=0"]),
+    ("ours bf16, compiled", [*EQUAL, "compute_dtype=bfloat16", "compile_after=0"]),
+    ("ours bf16, compiled + MLPs", [*EQUAL, "compile_after=0", "compile_mlps=true"]),
+    ("ours default", ["compile_after=0"]),  # imag_last=32, bfloat16, compiled
 ]
 
 
@@ -158,6 +165,7 @@ def main() -> None:
         return seconds
 
     results, peers, ours_params = {}, {}, {}  # (size, label) -> seconds; size -> info / counts
+    compile_seconds = {}  # (size, label) -> seconds of the update that compiled
     for size in args.sizes:
         preset, shape = OURS[size]
         model = OmegaConf.merge(group_option("model", preset), OmegaConf.from_dotlist(shape))
@@ -182,6 +190,8 @@ def main() -> None:
                     results[size, label] += time_ours(agent)
             print(f"{size}: repeat {r + 1}/{args.repeats} done", file=sys.stderr)
         peer.close()
+        for label, agent in agents.items():
+            compile_seconds[size, label] = agent.compile_seconds
         del agents
 
     info = next(iter(peers.values()))
@@ -194,7 +204,7 @@ def main() -> None:
     )
     print(
         f"ours: torch {torch.__version__}, conf agent=dreamer encoder=mlp (keys lidar, speed), "
-        f"compile {base.agent.compile}; "
+        f"agent.compile {base.agent.compile} (default; per setting below); "
         f"sheeprl {info['sheeprl']}: torch {info['torch']}, fabric precision {info['precision']}, "
         f"compile {info['compile']}, "
         f"config.yaml + {' '.join(o for o in info['overrides'] if not o.startswith('algo='))} "
@@ -202,8 +212,8 @@ def main() -> None:
         "the driver) + train()"
     )
     head = (
-        f"{'size':4s} {'side':24s} {'WM':>10s} {'actor':>9s} {'critic':>9s} {'total':>10s} "
-        f"{'s/update':>9s} {'min':>7s} {'n':>3s} {'sheeprl/ours':>12s}"
+        f"{'size':4s} {'side':27s} {'WM':>10s} {'actor':>9s} {'critic':>9s} {'total':>10s} "
+        f"{'s/update':>9s} {'min':>7s} {'n':>3s} {'sheeprl/ours':>12s} {'compile s':>9s}"
     )
     print(head)
     print("-" * len(head))
@@ -216,10 +226,11 @@ def main() -> None:
             s = results[size, label]
             med = float(np.median(s))
             ratio = "" if label == "sheeprl" else f"{peer_med / med:.2f}"
+            compiled = compile_seconds.get((size, label))
             print(
-                f"{size:4s} {label:24s} {c['world_model']:>10,} {c['actor']:>9,} "
+                f"{size:4s} {label:27s} {c['world_model']:>10,} {c['actor']:>9,} "
                 f"{c['critic']:>9,} {sum(c.values()):>10,} {med:>9.3f} {min(s):>7.3f} "
-                f"{len(s):>3d} {ratio:>12s}"
+                f"{len(s):>3d} {ratio:>12s} {f'{compiled:.1f}' if compiled else '':>9s}"
             )
         print(f"     ours: model={' '.join([preset, *shape])}; sheeprl: algo=dreamer_v3_{size}")
     print(

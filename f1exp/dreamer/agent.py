@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import os
 import time
 from collections.abc import Mapping
@@ -20,6 +21,8 @@ from .nets import MLP
 from .optim import LaProp, count_params
 from .settings import node, settings
 from .world_model import WorldModel
+
+log = logging.getLogger(__name__)
 
 # torch.compile's cache (inductor's compiled graphs): persistent, instead of its default in /tmp.
 COMPILE_CACHE = Path.home() / ".cache" / "f1exp" / "torchinductor"
@@ -70,7 +73,7 @@ class DreamerAgent:
         self.compute_dtype = COMPUTE_DTYPES[agent.compute_dtype]
         if int(agent.compile_after) < 0:
             raise ValueError(f"agent.compile_after must be >= 0, got {agent.compile_after}")
-        self.compiled = False
+        self.compiled = self.compile_failed = False
         self.compile_seconds = 0.0  # wall clock of the first compiled update (compile + run)
         m = agent.cpu_memory
         if self.device.type == "cpu" and m.retain:
@@ -163,8 +166,45 @@ class DreamerAgent:
         """One update of world model, actor and critic on a (B, T) batch; returns metrics.
         If an input, the loss or a gradient is not finite, nothing is updated (weights, optimiser
         moments, return statistics, slow critic) and train/nonfinite_skips counts it."""
+        if self.compiled or not self._compile_due():
+            out = self._update(batch)
+        else:
+            self._set_compiled(True)
+            try:
+                out = self._update(batch)
+                self.compile_seconds = out["train/step_seconds"]
+            except torch._dynamo.exc.TorchDynamoException as err:  # e.g. no C++ compiler
+                first_line = str(err).strip().splitlines()[0] if str(err).strip() else repr(err)
+                log.warning("agent.compile: torch.compile failed, training eagerly: %s", first_line)
+                self._set_compiled(False)
+                self.compile_failed = True
+                out = self._update(batch)
+        if self.compiled:
+            out["train/compile_seconds"] = self.compile_seconds
+        return out
+
+    def _compile_due(self) -> bool:
+        """Whether to switch to torch.compile now: once `compile_after` updates have run eagerly
+        (agent.compile), so that short runs and tests never wait for the compiler."""
+        return (
+            bool(self.cfg.compile)
+            and not self.compile_failed
+            and (self.updates >= self.cfg.compile_after)
+        )
+
+    def _set_compiled(self, enabled: bool) -> None:
+        """The RSSM loop bodies (and with agent.compile_mlps every MLP) compiled or eager.
+        Compiled kernels are cached on disk (COMPILE_CACHE) for the next run of the same shapes."""
+        os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(COMPILE_CACHE))
+        self.wm.rssm.compile_steps(enabled)
+        if self.cfg.compile_mlps:
+            for module in self.modules.modules():
+                if isinstance(module, MLP):
+                    module.compile_training(enabled)
+        self.compiled = enabled
+
+    def _update(self, batch: Mapping[str, Any]) -> dict[str, float]:
         start = time.perf_counter()
-        compiling = self._compile_due()
         batch = self._to_device(batch)
         self.modules.train()
         wm_loss, metrics, (deter, stoch, feat) = self.wm.loss(batch)
@@ -173,13 +213,13 @@ class DreamerAgent:
         metrics.update(ac_metrics)
         loss = wm_loss + ac_loss
         # A non-finite input can hide behind a finite loss (twohot clips an infinite reward to
-        # the outer bin), so the inputs are checked too.
-        finite_inputs = all(
-            bool(torch.isfinite(v).all()) for v in batch.values() if v.is_floating_point()
-        )
+        # the outer bin), so the inputs are checked too; one read-back for all (a host sync on
+        # GPU: the update has two, this and the optimiser's gradient check).
+        checked = [loss.detach(), *(v for v in batch.values() if v.is_floating_point())]
+        finite = torch.stack([torch.isfinite(v).all() for v in checked]).all()
         self.opt.zero_grad()
         applied = False
-        if finite_inputs and bool(torch.isfinite(loss)):
+        if bool(finite):
             loss.backward()
             applied, opt_metrics = self.opt.step()
             metrics.update({f"opt/{k}": v for k, v in opt_metrics.items()})
@@ -192,35 +232,16 @@ class DreamerAgent:
             self.updates += 1
         else:
             self.nonfinite_skips += 1
+        metrics["loss/total"] = loss.detach()
         keys = list(metrics)
-        values = torch.stack(
-            [torch.as_tensor(metrics[k], dtype=torch.float32).detach().cpu() for k in keys]
-        ).tolist()
-        out = dict(zip(keys, values, strict=True))
-        out["loss/total"] = float(loss.detach())
+        values = torch.stack(  # one copy to the host for every metric
+            [torch.as_tensor(metrics[k], dtype=torch.float32, device=self.device) for k in keys]
+        )
+        out = dict(zip(keys, values.detach().cpu().tolist(), strict=True))
         out["train/nonfinite_skips"] = float(self.nonfinite_skips)
         out["train/updates"] = float(self.updates)
         out["train/step_seconds"] = time.perf_counter() - start
-        if compiling:
-            self.compile_seconds = out["train/step_seconds"]
-        if self.compiled:
-            out["train/compile_seconds"] = self.compile_seconds
         return out
-
-    def _compile_due(self) -> bool:
-        """Switch the RSSM loop bodies to torch.compile once `compile_after` updates have run
-        eagerly (agent.compile), so that short runs and tests never wait for the compiler.
-        Compiled kernels are cached on disk (COMPILE_CACHE) for the next run of the same shapes."""
-        if self.compiled or not self.cfg.compile or self.updates < self.cfg.compile_after:
-            return False
-        os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(COMPILE_CACHE))
-        self.wm.rssm.compile_steps(True)
-        if self.cfg.compile_mlps:
-            for module in self.modules.modules():
-                if isinstance(module, MLP):
-                    module.compile_training(True)
-        self.compiled = True
-        return True
 
     # ----- checkpoints -----
     def state_dict(self, with_optimizer: bool = True) -> dict:

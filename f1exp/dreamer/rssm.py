@@ -115,12 +115,10 @@ class RSSM(nn.Module):
         self.compile_steps(False)
 
     def compile_steps(self, enabled: bool) -> None:
-        """torch.compile the two loop bodies (filter step with its backward, prior step).
-
-        Measured on this project's 2-core CPU machine (size1m, one thread): a full update 24 %
-        faster (0.53 -> 0.40 s of CPU) after about 40 s of compilation, repeated for every new
-        batch shape; the loss and gradients match eager mode. Off by default (agent.compile):
-        tests and short runs would mostly wait for the compiler."""
+        """torch.compile the two loop bodies (filter step with its backward, prior step), with
+        fixed shapes: the update's batch never changes. The agent switches this on after
+        agent.compile_after eager updates (agent.compile); measured in
+        experiments/results/bench_peers.txt."""
         self._filter_step = (
             torch.compile(self.filter_step, dynamic=False) if enabled else self.filter_step
         )

@@ -225,9 +225,16 @@ def train_objective(cfg: DictConfig, run_dir: Path) -> Outcome:
     return Outcome(value, {"objective_name": str(cfg.trainer.objective), **result})
 
 
-# What a resumed run may change from the command line: how far it goes and the machine it runs
-# on; everything else is the run's own config.
-RESUME_OVERRIDES = ("trainer.steps", "trainer.torch_threads", "device")
+# What a resumed run may change from the command line: how far it goes and how the machine runs
+# it (threads, device, torch.compile: the same maths); everything else is the run's own config.
+RESUME_OVERRIDES = (
+    "trainer.steps",
+    "trainer.torch_threads",
+    "device",
+    "agent.compile",
+    "agent.compile_after",
+    "agent.compile_mlps",
+)
 
 
 def resumed_config(cfg: DictConfig, saved_cfg: DictConfig) -> DictConfig:

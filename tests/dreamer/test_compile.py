@@ -1,0 +1,54 @@
+"""agent.compile: the update switches to torch.compile after compile_after eager updates, and a
+compiled update computes what the eager one does (same losses, same new weights)."""
+
+import pytest
+import torch
+import torch._inductor.config as inductor_config
+
+from f1exp.dreamer import build_agent
+
+
+def make_agent(space, helpers, **overrides):
+    torch.manual_seed(0)
+    return build_agent(helpers.make_cfg(**overrides), space, helpers.act_space)
+
+
+@pytest.mark.parametrize("compile_mlps", [False, True])
+def test_compiled_update_matches_the_eager_one(space, helpers, compile_mlps):
+    settings = dict(compute_dtype="float32", imag_last=4, compile_mlps=compile_mlps)
+    eager = make_agent(space, helpers, compile="false", **settings)
+    compiled = make_agent(space, helpers, compile="true", compile_after=1, **settings)
+    batches = [helpers.random_batch(space, B=3, T=8, seed=s) for s in range(3)]
+    # fallback_random: the compiled sampler draws the same numbers as eager (inductor's own
+    # generator would otherwise give other, equally valid, samples)
+    with inductor_config.patch(fallback_random=True):
+        for i, batch in enumerate(batches):
+            torch.manual_seed(100 + i)
+            want = eager.train_step(batch)
+            torch.manual_seed(100 + i)
+            got = compiled.train_step(batch)
+            assert compiled.compiled == (i >= 1), "compiles after compile_after=1 updates"
+            for key in ("loss/world_model", "loss/actor", "loss/critic", "world_model/kl"):
+                assert got[key] == pytest.approx(want[key], rel=1e-4, abs=1e-6), (i, key)
+    assert "train/compile_seconds" in got and got["train/compile_seconds"] > 0
+    assert "train/compile_seconds" not in want
+    for p, q in zip(eager.modules.parameters(), compiled.modules.parameters(), strict=True):
+        torch.testing.assert_close(q, p, rtol=1e-4, atol=1e-5)
+
+
+def test_negative_compile_after_names_the_key(space, helpers):
+    with pytest.raises(ValueError, match="agent.compile_after"):
+        make_agent(space, helpers, compile_after=-1)
+
+
+def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog):
+    agent = make_agent(space, helpers, compile="true", compile_after=0, imag_last=4)
+    batch = helpers.random_batch(space, B=3, T=8)
+    no_compiler = {"cpp.cxx": ("f1exp-no-such-compiler",), "fx_graph_cache": False}
+    with inductor_config.patch(no_compiler), caplog.at_level("WARNING"):
+        out = agent.train_step(batch)
+        agent.train_step(batch)  # and does not try again
+    assert "torch.compile failed, training eagerly" in caplog.text
+    assert caplog.text.count("torch.compile failed") == 1
+    assert not agent.compiled and out["train/updates"] == 1.0
+    assert "train/compile_seconds" not in out
