@@ -52,7 +52,14 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--warmup", type=int, default=2, help="updates before timing")
     p.add_argument("--repeats", type=int, default=7, help="timed updates per preset")
     p.add_argument("--slow-repeats", type=int, default=2, help="timed updates for size12m")
-    p.add_argument("--policy-steps", type=int, default=500, help="timed policy steps (batch 1)")
+    p.add_argument("--policy-steps", type=int, default=500, help="timed policy steps per batch")
+    p.add_argument(
+        "--policy-batches",
+        type=int,
+        nargs="*",
+        default=[1, 4, 16],
+        help="policy batch sizes: 1 = one car (f1exp-drive), N = the trainer's N envs",
+    )
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--length", type=int, default=64)
     p.add_argument("--beams", type=int, default=108, help="lidar observation size")
@@ -111,16 +118,9 @@ def main() -> None:
             times.append(time.perf_counter() - start)
             cpu.append(time.process_time() - start_cpu)
         times.sort()
-        state = agent.initial_state(1)
-        obs = {k: torch.rand(1, *s.shape) for k, s in obs_space.spaces.items()}
-        first = torch.zeros(1, dtype=torch.bool)
-        lat = []
-        for i in range(args.policy_steps + 20):
-            start = time.perf_counter()
-            _, state = agent.policy(obs, state, first, explore=True)
-            if i >= 20:
-                lat.append(time.perf_counter() - start)
-        lat_ms = np.array(lat) * 1e3
+        policy = {
+            n: policy_latency(agent, obs_space, n, args.policy_steps) for n in args.policy_batches
+        }
         med = times[len(times) // 2]
         rows.append(
             (
@@ -131,8 +131,7 @@ def main() -> None:
                 med,
                 times[0],
                 len(times),
-                float(np.median(lat_ms)),
-                float(np.percentile(lat_ms, 99)),
+                policy,
             )
         )
 
@@ -144,22 +143,45 @@ def main() -> None:
     )
     head = (
         f"{'preset':8s} {'deter/hid/cls/units':>20s} {'WM':>10s} {'actor':>9s} "
-        f"{'critic':>9s} {'s/update':>9s} {'min':>7s} {'upd/s':>6s} {'cpu s':>6s} {'n':>3s} "
-        f"{'pol ms':>7s} {'p99':>6s}"
+        f"{'critic':>9s} {'s/update':>9s} {'min':>7s} {'upd/s':>6s} {'cpu s':>6s} {'n':>3s}"
     )
     print(head)
     print("-" * len(head))
-    for cpu_s, name, m, c, med, best, n, lmed, lp99 in rows:
+    for cpu_s, name, m, c, med, best, n, _ in rows:
         shape = f"{m['deter']}/{m['hidden']}/{m['classes']}/{m['units']}"
         print(
             f"{name:8s} {shape:>20s} {c['world_model']:>10,} {c['actor']:>9,} "
-            f"{c['critic']:>9,} {med:>9.3f} {best:>7.3f} {1 / med:>6.2f} {cpu_s:>6.3f} {n:>3d} "
-            f"{lmed:>7.3f} {lp99:>6.3f}"
+            f"{c['critic']:>9,} {med:>9.3f} {best:>7.3f} {1 / med:>6.2f} {cpu_s:>6.3f} {n:>3d}"
         )
     print(
         "s/update: wall-clock median, min: fastest; cpu s: process CPU time per update (all "
         "threads; with --threads 1 the update's cost unaffected by waiting for a busy core)"
     )
+    print(f"\npolicy step (agent.policy, eager, back to back, {args.policy_steps} timed calls)")
+    head = f"{'preset':8s} {'batch':>5s} {'p50 ms':>7s} {'p99 ms':>7s} {'ms per env':>10s}"
+    print(head)
+    print("-" * len(head))
+    for _cpu, name, *_, policy in rows:
+        for batch, (p50, p99) in policy.items():
+            print(f"{name:8s} {batch:>5d} {p50:>7.3f} {p99:>7.3f} {p50 / batch:>10.3f}")
+
+
+def policy_latency(agent, obs_space, batch: int, steps: int) -> tuple[float, float]:
+    """p50 and p99 in ms of one policy step for `batch` envs (explore=True, as in training)."""
+    import numpy as np
+    import torch
+
+    state = agent.initial_state(batch)
+    obs = {k: torch.rand(batch, *s.shape) for k, s in obs_space.spaces.items()}
+    first = torch.zeros(batch, dtype=torch.bool)
+    lat = []
+    for i in range(steps + 20):  # 20 untimed warm-up calls
+        start = time.perf_counter()
+        _, state = agent.policy(obs, state, first, explore=True)
+        if i >= 20:
+            lat.append(time.perf_counter() - start)
+    ms = np.array(lat) * 1e3
+    return float(np.median(ms)), float(np.percentile(ms, 99))
 
 
 if __name__ == "__main__":
