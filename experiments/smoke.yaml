@@ -25,6 +25,7 @@ env:
 eval:
   time_limit: 8.0
 agent:
+  compile: false   # its ~300 updates would wait longer for the compiler than they take
   replay:
     batch: 4
     length: 16

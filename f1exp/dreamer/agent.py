@@ -26,6 +26,10 @@ log = logging.getLogger(__name__)
 
 # torch.compile's cache (inductor's compiled graphs): persistent, instead of its default in /tmp.
 COMPILE_CACHE = Path.home() / ".cache" / "f1exp" / "torchinductor"
+# Graphs torch.compile may keep per code object (its default, 8, is too few): every RSSM of a
+# process shares one filter_step and img_step code object and every MLP one wrapper, each
+# instance and grad mode being a variant; past the limit dynamo silently runs the rest eagerly.
+COMPILED_VARIANTS = 64
 COMPUTE_DTYPES = {"float32": torch.float32, "bfloat16": torch.bfloat16}
 
 
@@ -174,6 +178,7 @@ class DreamerAgent:
                 out = self._update(batch)
                 self.compile_seconds = out["train/step_seconds"]
             except torch._dynamo.exc.TorchDynamoException as err:  # e.g. no C++ compiler
+                # (torch._dynamo is imported by _set_compiled)
                 first_line = str(err).strip().splitlines()[0] if str(err).strip() else repr(err)
                 log.warning("agent.compile: torch.compile failed, training eagerly: %s", first_line)
                 self._set_compiled(False)
@@ -195,7 +200,11 @@ class DreamerAgent:
     def _set_compiled(self, enabled: bool) -> None:
         """The RSSM loop bodies (and with agent.compile_mlps every MLP) compiled or eager.
         Compiled kernels are cached on disk (COMPILE_CACHE) for the next run of the same shapes."""
+        import torch._dynamo  # here, not at the top: its import alone takes seconds
+
         os.environ.setdefault("TORCHINDUCTOR_CACHE_DIR", str(COMPILE_CACHE))
+        limit = torch._dynamo.config.recompile_limit
+        torch._dynamo.config.recompile_limit = max(limit, COMPILED_VARIANTS)
         self.wm.rssm.compile_steps(enabled)
         if self.cfg.compile_mlps:
             for module in self.modules.modules():

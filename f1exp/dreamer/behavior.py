@@ -147,19 +147,24 @@ class ActorCritic(nn.Module):
 
     def imagine(self, wm, deter: torch.Tensor, stoch: torch.Tensor, grad: bool = False):
         """Imagined rollouts from (N, D), (N, S, C) starts with actions sampled from the actor:
-        feat (H+1, N, F) and actions (H, N, A), time-major; with `grad` the samples are
-        reparameterised and the states differentiable in them (dynamics backpropagation)."""
+        feat (H+1, N, F), actions (H, N, A) and the actor's (mean, std) (H, N, A) each, time-major;
+        with `grad` the samples are reparameterised and the states differentiable in them
+        (dynamics backpropagation)."""
 
         # The reference's first release reads the actor's input under stop-gradient
         # (`actor(sg(feat))`): the return's gradient reaches the actor only through the action
         # it chose at each step, not through its input into earlier steps' actions.
         sg_input = not self.cfg.actor_input_grad
+        dists = []
 
         def policy(feat: torch.Tensor) -> torch.Tensor:
             mean, std = self.actor.dist(feat.detach() if sg_input else feat)
+            dists.append((mean, std))
             return mean + std * torch.randn_like(mean)
 
-        return wm.rssm.imagine(deter, stoch, policy, self.cfg.imag_length, grad=grad)
+        feat, actions = wm.rssm.imagine(deter, stoch, policy, self.cfg.imag_length, grad=grad)
+        mean, std = (torch.stack(x) for x in zip(*dists, strict=True))
+        return feat, actions, (mean, std)
 
     def loss(self, wm, deter: torch.Tensor, stoch: torch.Tensor, feat: torch.Tensor, batch):
         """Scaled actor + critic (+ replayed-value) loss, metrics and the new return statistics
@@ -181,7 +186,7 @@ class ActorCritic(nn.Module):
         # through them into the actions (DreamerV1/V2, and DreamerV3's first release for
         # continuous actions, `actor_grad_cont: backprop`); nothing else trains on that path.
         with _frozen(wm, self.critic) if backprop else contextlib.nullcontext():
-            img_feat, actions = self.imagine(wm, *starts, grad=backprop)
+            img_feat, actions, (mean, std) = self.imagine(wm, *starts, grad=backprop)
             with torch.set_grad_enabled(backprop and torch.is_grad_enabled()):
                 # Rewards of the start states and the slow critic's value of the last state are
                 # never used (lambda-returns read r_1..r_H; the regulariser covers states 0..H-1).
@@ -191,7 +196,12 @@ class ActorCritic(nn.Module):
         img_feat_sg = img_feat.detach()
         con = con.detach()
         H = actions.shape[0]
-        mean, std = self.actor.dist(img_feat_sg[:-1])
+        if not backprop or cfg.actor_input_grad:
+            # The entropy (and REINFORCE's log-likelihood) must train the actor on the states as
+            # fixed inputs: the imagination's own outputs carry no gradient (reinforce) or one
+            # into earlier states (actor_input_grad). With backprop on sg(feat) they are exactly
+            # these values with this gradient, so the actor is not run twice.
+            mean, std = self.actor.dist(img_feat_sg[:-1])
         with torch.no_grad():
             slow = twohot.mean(self.critic.slow(img_feat_sg if cfg.slowtar else img_feat_sg[:-1]))
         val_logits = self.critic(img_feat_sg)

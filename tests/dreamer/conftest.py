@@ -47,6 +47,8 @@ def make_cfg(model: str | dict = "tiny", encoder: str = "mlp", **agent_overrides
     """The composed root config (agent=dreamer, `encoder`), with `model` a preset name or a
     dict of shapes, and `agent_overrides` (a__b=v for agent.a.b=v) applied on top."""
     overrides = [f"encoder={encoder}", "agent=dreamer"]
+    # eager unless a test asks for torch.compile (tests/dreamer/test_compile.py does)
+    agent_overrides.setdefault("compile", "false")
     overrides += [f"agent.{k.replace('__', '.')}={v}" for k, v in agent_overrides.items()]
     if isinstance(model, str) and model != "tiny":
         overrides.append(f"model={model}")

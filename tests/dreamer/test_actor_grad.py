@@ -51,10 +51,10 @@ def test_backprop_gradient_reaches_the_actor_through_the_dynamics(space, helpers
     batch = agent._to_device(helpers.random_batch(space, 2, 8))
     _, _, (deter, stoch, _) = agent.wm.loss(batch)
     start = deter[:, 0].detach(), stoch[:, 0].detach()
-    img_feat, _ = agent.ac.imagine(agent.wm, *start, grad=True)
+    img_feat, *_ = agent.ac.imagine(agent.wm, *start, grad=True)
     reward = agent.wm.reward_mean(img_feat[1:]).sum()
     grads = torch.autograd.grad(reward, list(agent.ac.actor.parameters()), allow_unused=True)
     assert any(g is not None and g.abs().sum() > 0 for g in grads)
     # Without it the imagined states carry no gradient at all (the reference's stop-gradient).
-    img_feat, _ = agent.ac.imagine(agent.wm, *start, grad=False)
+    img_feat, *_ = agent.ac.imagine(agent.wm, *start, grad=False)
     assert not img_feat.requires_grad
