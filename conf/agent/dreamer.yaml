@@ -67,11 +67,13 @@ opt:
 compute_dtype: bfloat16 # imagination + actor-critic matmuls (reference: bfloat16 compute, float32
                         # parameters) | float32; the world model's B-row filter stays float32
 compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm.py): 1.4-1.7x faster
-                        # updates on CPU (experiments/results/bench_peers.txt); compiling takes
-                        # ~40 s the first time, ~7 s from the on-disk cache (~/.cache/f1exp)
+                        # updates on CPU in bfloat16 (experiments/results/bench_peers.txt, README);
+                        # the first compiled update takes 30-60 s cold, 5-25 s from inductor's
+                        # on-disk cache (~/.cache/f1exp/torchinductor); reported as
+                        # train/compile_seconds. false: eager
 compile_after: 50       # updates run eagerly before compiling (short runs and tests never compile)
-compile_mlps: false     # also compile every MLP (encoder, decoder, heads) for the update: pays at
-                        # 256 units (~15 % at bench_peers' XS), not at the cpu preset's 64; +15-25 s
+compile_mlps: false     # also compile every MLP (encoder, decoder, heads) for the update: no gain
+                        # measured at bench_peers' sizes, +10-15 s of compiling
 cpu_memory:             # glibc malloc keeps freed memory (f1exp/dreamer/cpu_memory.py), CPU only
   retain: true
   mmap_threshold: 1073741824   # bytes: allocations below come from the heap
