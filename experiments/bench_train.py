@@ -5,8 +5,10 @@ latency per model preset, on a synthetic batch with the env's observation shapes
     uv run python experiments/bench_train.py --presets cpu size1m size12m --threads 1
     uv run python experiments/bench_train.py --set deter=256 hidden=256 classes=16 units=256 \
         enc_units=256 dec_units=256     # the peers' "small" shape (about 2.6 M parameters)
-    uv run python experiments/bench_train.py --agent-set compile=true
+    uv run python experiments/bench_train.py --agent-set compile=false   # eager updates
 
+With agent.compile (the default) the agent compiles at its first warm-up update
+(compile_after=0 here: the steady state of a long run), whose seconds the header reports.
 Timings are medians (and minima) over `--repeats` updates after `--warmup` updates; the minimum
 is the figure least disturbed by other processes on a shared machine. torch.set_num_threads is
 called before any other torch work, so the thread pools really have that size.
@@ -90,7 +92,11 @@ def main() -> None:
     from f1exp.config import compose, group_option
 
     base = compose(["agent=dreamer", "encoder=mlp"])
-    agent_cfg = OmegaConf.merge(base.agent, OmegaConf.from_dotlist(args.agent_set))
+    agent_cfg = OmegaConf.merge(
+        base.agent, {"compile_after": 0}, OmegaConf.from_dotlist(args.agent_set)
+    )
+    if agent_cfg.compile and args.warmup < 1:
+        raise SystemExit("--warmup must be >= 1 with agent.compile: the first update compiles")
     encoder_cfg = base.encoder
     models = {name: group_option("model", name) for name in args.presets}
     if args.set:
@@ -132,13 +138,15 @@ def main() -> None:
                 times[0],
                 len(times),
                 policy,
+                agent.compile_seconds,
             )
         )
 
     print(
         f"machine: {cpu_model()}, {len(os.sched_getaffinity(0))} cores usable, "
         f"torch {torch.__version__}, {torch.get_num_threads()} threads, "
-        f"compute_dtype {agent_cfg.compute_dtype}, compile {agent_cfg.compile}, batch {B} x {T}, "
+        f"compute_dtype {agent_cfg.compute_dtype}, compile {agent_cfg.compile} "
+        f"(first update {', '.join(f'{r[1]} {r[-1]:.1f} s' for r in rows)}), batch {B} x {T}, "
         f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}"
     )
     head = (
@@ -147,7 +155,7 @@ def main() -> None:
     )
     print(head)
     print("-" * len(head))
-    for cpu_s, name, m, c, med, best, n, _ in rows:
+    for cpu_s, name, m, c, med, best, n, *_ in rows:
         shape = f"{m['deter']}/{m['hidden']}/{m['classes']}/{m['units']}"
         print(
             f"{name:8s} {shape:>20s} {c['world_model']:>10,} {c['actor']:>9,} "
@@ -161,7 +169,7 @@ def main() -> None:
     head = f"{'preset':8s} {'batch':>5s} {'p50 ms':>7s} {'p99 ms':>7s} {'ms per env':>10s}"
     print(head)
     print("-" * len(head))
-    for _cpu, name, *_, policy in rows:
+    for _cpu, name, *_, policy, _compile_s in rows:
         for batch, (p50, p99) in policy.items():
             print(f"{name:8s} {batch:>5d} {p50:>7.3f} {p99:>7.3f} {p50 / batch:>10.3f}")
 

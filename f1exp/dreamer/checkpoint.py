@@ -79,7 +79,11 @@ def load_checkpoint(path: Path, map_location: str = "cpu") -> dict[str, Any]:
 
 # Settings added after checkpoints existed, with the value that reproduces how the old runs
 # trained (the key was absent, so the code of the day did this).
-ADDED_SETTINGS = {"agent.actor_input_grad": True}
+ADDED_SETTINGS = {
+    "agent.actor_input_grad": True,
+    "agent.compile_after": 0,  # agent.compile used to compile from the first update
+    "agent.compile_mlps": False,
+}
 # Encoder nodes saved with a `name` (before encoders were chosen by `_target_`).
 LEGACY_ENCODERS = {
     "mlp": "f1exp.dreamer.encoders.MLPEncoder",
