@@ -57,3 +57,21 @@ def test_a_saved_checkpoint_reads_back_weights_only(tmp_path):
                                         "counters": {"step": 4}})  # fmt: skip
     back = load_checkpoint(tmp_path / "c.pt")
     assert back["counters"] == {"step": 4} and torch.equal(back["agent"]["w"], state["w"])
+
+
+def test_an_interrupted_save_keeps_the_old_checkpoint_and_leaves_no_half_file(
+    tmp_path, monkeypatch
+):
+    path = tmp_path / "checkpoint.pt"
+    save_checkpoint(path, {"config": {"step": 1}, "agent": {}, "counters": {}})
+
+    def interrupted(obj, f):  # a second Ctrl-C arriving mid-write
+        f.write(b"PK\x03\x04 half a zip")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(torch, "save", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        save_checkpoint(path, {"config": {"step": 2}, "agent": {}, "counters": {}})
+    monkeypatch.undo()
+    assert load_checkpoint(path)["config"] == {"step": 1}
+    assert [p.name for p in tmp_path.iterdir()] == ["checkpoint.pt"]
