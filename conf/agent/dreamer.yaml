@@ -66,8 +66,9 @@ opt:
   max_norm: 100.0       # clip: global_norm threshold (an alternative; the reference uses AGC)
 compute_dtype: bfloat16 # imagination + actor-critic matmuls (reference: bfloat16 compute, float32
                         # parameters) | float32; the world model's B-row filter stays float32
-compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm.py): 1.4-1.7x faster
-                        # updates on CPU in bfloat16 (experiments/results/bench_peers.txt, README);
+compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm.py): on CPU about
+                        # 1.5x faster bfloat16 updates (cpu preset 0.50-0.68 -> 0.33-0.39 s), 1.2x
+                        # in float32 (experiments/results/bench_peers.txt);
                         # the first compiled update takes 30-60 s cold, 5-25 s from inductor's
                         # on-disk cache (~/.cache/f1exp/torchinductor); reported as
                         # train/compile_seconds. false: eager
