@@ -1,7 +1,8 @@
 # The config the shipped generalist (agent.pt) was trained with, as its checkpoint records it
-# (f1exp-train experiments=generalist trainer.torch_threads=1, resolved). agent.pt holds the
-# run's weights at env step 70332, the snapshot chosen by experiments/select_snapshot.py on 20
-# held-out generator seeds (no real circuit): selection.csv.
+# (f1exp-train experiments=generalist trainer.torch_threads=1, resolved; resumed at 127 k steps
+# with agent.compile=true). agent.pt holds the run's weights at env step 147376, the snapshot
+# chosen by experiments/select_snapshot.py on 20 held-out generator seeds (no real circuit):
+# selection.csv.
 seed: 0
 device: auto
 checkpoint: null
@@ -243,12 +244,14 @@ agent:
     agc_pmin: 0.001
     max_norm: 100.0
   compute_dtype: bfloat16
-  compile: false
+  compile: true
   cpu_memory:
     retain: true
     mmap_threshold: 1073741824
     trim_threshold: 2147483648
     top_pad: 268435456
+  compile_after: 50
+  compile_mlps: false
 model:
   deter: 512
   hidden: 64
