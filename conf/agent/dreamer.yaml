@@ -25,6 +25,8 @@ rssm:
   imglayers: 2          # prior MLP layers
   obslayers: 1          # posterior MLP layers
   dynlayers: 1          # GRU input layers
+  batched_weight_grad: true  # the filter's weight gradient in one pass over all T steps instead
+                        # of T passes of B rows (same sum; f1exp/dreamer/loop_grad.py)
 decoder: {layers: 3, outscale: 1.0}
 reward_head: {layers: 1, outscale: 0.0}
 continue_head: {layers: 1, outscale: 1.0}

@@ -20,7 +20,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import copy
 
 import torch
@@ -28,6 +27,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from .distributions import bounded_normal, normal_entropy, normal_logp
+from .nets import frozen
 from .world_model import Head
 
 
@@ -185,7 +185,8 @@ class ActorCritic(nn.Module):
         # With backprop the world model and critic are frozen while the actor's loss flows
         # through them into the actions (DreamerV1/V2, and DreamerV3's first release for
         # continuous actions, `actor_grad_cont: backprop`); nothing else trains on that path.
-        with _frozen(wm, self.critic) if backprop else contextlib.nullcontext():
+        fixed = [*wm.parameters(), *self.critic.parameters()] if backprop else []
+        with frozen(fixed):
             img_feat, actions, (mean, std) = self.imagine(wm, *starts, grad=backprop)
             with torch.set_grad_enabled(backprop and torch.is_grad_enabled()):
                 # Rewards of the start states and the slow critic's value of the last state are
@@ -269,16 +270,3 @@ class ActorCritic(nn.Module):
         weight = 1.0 - last[:, :-1]
         loss = twohot.loss(logits[:, :-1], ret, slow[:, :-1], scales=(1.0, cfg.slowreg))
         return (weight * loss).mean()
-
-
-@contextlib.contextmanager
-def _frozen(*modules: nn.Module):
-    """Parameters of `modules` take no gradient inside the block (gradient still flows through)."""
-    params = [p for m in modules for p in m.parameters() if p.requires_grad]
-    for p in params:
-        p.requires_grad_(False)
-    try:
-        yield
-    finally:
-        for p in params:
-            p.requires_grad_(True)

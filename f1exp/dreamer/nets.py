@@ -9,7 +9,9 @@ multiplies by the block count); we do the same.
 
 from __future__ import annotations
 
+import contextlib
 import functools
+from collections.abc import Iterable
 
 import torch
 import torch.nn.functional as F
@@ -206,3 +208,17 @@ class MLP(nn.Sequential):
         if self._compiled is not None and torch.is_grad_enabled():
             return self._compiled(x)
         return super().forward(x)
+
+
+@contextlib.contextmanager
+def frozen(params: Iterable[nn.Parameter]):
+    """The parameters take no gradient inside the block (gradient still flows through them to
+    their inputs); those that required it do again after, also on an exception."""
+    params = [p for p in params if p.requires_grad]
+    for p in params:
+        p.requires_grad_(False)
+    try:
+        yield
+    finally:
+        for p in params:
+            p.requires_grad_(True)

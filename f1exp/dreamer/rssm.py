@@ -22,6 +22,7 @@ import torch
 from torch import nn
 
 from .distributions import mode_onehot, sample_onehot, unimix_probs
+from .loop_grad import LoopWeightGrad
 from .nets import BlockLinear, Linear, activation_dtype, make_act, make_norm, tanh
 
 # Reference rssm.py `_core`: update gate = sigmoid(u - 1), biasing the GRU to keep its state.
@@ -69,6 +70,7 @@ class RSSM(nn.Module):
         imglayers: int,
         obslayers: int,
         dynlayers: int,
+        batched_weight_grad: bool = False,
     ):
         super().__init__()
         if deter % blocks:
@@ -112,6 +114,7 @@ class RSSM(nn.Module):
             *[Layer(deter if i == 0 else hidden, hidden, **layer) for i in range(imglayers)]
         )
         self.prior_logit = Linear(hidden, self.flat_stoch)
+        self.batched_weight_grad = batched_weight_grad
         self.compile_steps(False)
 
     def compile_steps(self, enabled: bool) -> None:
@@ -201,11 +204,20 @@ class RSSM(nn.Module):
         act_emb = self.embed_action(prev_action * keep)
         token_part = self.post_tokens(tokens)
         uniform = torch.rand(B, T, self.stoch, device=tokens.device)
+        lwg = self._loop_weight_grad() if sample else None
+        if lwg is not None:
+            deter = lwg.start(deter)
         deters, stochs, posts = [], [], []
         for t in range(T):
             if resets[t]:
                 deter, stoch = deter * keep[:, t], stoch * keep[:, t, None]
-            if sample:
+            if lwg is not None:
+                inputs = (deter, stoch, act_emb[:, t], token_part[:, t], uniform[:, t])
+                lwg.record(t, inputs)
+                with lwg.frozen():
+                    outputs = self._filter_step(*inputs)
+                deter, stoch, post = lwg.tap(t, outputs)
+            elif sample:
                 deter, stoch, post = self._filter_step(
                     deter, stoch, act_emb[:, t], token_part[:, t], uniform[:, t]
                 )
@@ -219,6 +231,14 @@ class RSSM(nn.Module):
         deter = torch.stack(deters, 1)
         prior = self.prior_probs(deter)
         return deter, torch.stack(stochs, 1), torch.stack(posts, 1), prior
+
+    def _loop_weight_grad(self) -> LoopWeightGrad | None:
+        """With batched_weight_grad, while gradients are taken: the filter's weights get their
+        gradient in one pass over all steps (f1exp/dreamer/loop_grad.py) instead of per step."""
+        if not (self.batched_weight_grad and torch.is_grad_enabled()):
+            return None
+        lwg = LoopWeightGrad(self._filter_step, list(self.parameters()))
+        return lwg if lwg.weights else None
 
     def filter_step(
         self,

@@ -84,6 +84,7 @@ class WorldModel(nn.Module):
             imglayers=r.imglayers,
             obslayers=r.obslayers,
             dynlayers=r.dynlayers,
+            batched_weight_grad=r.batched_weight_grad,
             **common,
         )
         feat = self.rssm.feat_dim

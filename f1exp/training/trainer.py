@@ -234,6 +234,7 @@ RESUME_OVERRIDES = (
     "agent.compile",
     "agent.compile_after",
     "agent.compile_mlps",
+    "agent.rssm.batched_weight_grad",
 )
 
 
