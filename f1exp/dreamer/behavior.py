@@ -191,7 +191,9 @@ class ActorCritic(nn.Module):
             with torch.set_grad_enabled(backprop and torch.is_grad_enabled()):
                 # Rewards of the start states and the slow critic's value of the last state are
                 # never used (lambda-returns read r_1..r_H; the regulariser covers states 0..H-1).
-                rew = wm.reward_mean(img_feat[1:])
+                # The reward head still reads all H+1 states: slicing its input instead would make
+                # the backward write a zero gradient for the whole (H+1, N, F) feature tensor.
+                rew = wm.reward_mean(img_feat)[1:]
                 con = wm.continue_prob(img_feat)
                 val_grad = twohot.mean(self.critic(img_feat)) if backprop else None
         img_feat_sg = img_feat.detach()
