@@ -3,7 +3,8 @@
 Autograd through a T-step loop takes each weight's gradient once per step. For the world
 model's filter that is T matmuls with an inner dimension of B = 16 rows, each writing a
 weight-sized result that is then added to a running sum: memory-bound work, about half of the
-filter's forward + backward at size12m (measured: experiments/results/bench_peers.txt's note).
+filter's forward + backward at size12m (0.91 s against 0.45 s with the weights frozen, measured
+on one loaded thread; the whole update gains 1.04x on a quiet machine, README Speed).
 
 `LoopWeightGrad` runs the loop with the step's weights frozen instead, so the loop's backward
 computes the gradients of the states and inputs alone. It records each step's inputs (their
@@ -16,9 +17,10 @@ which one backward of the step run once on all T steps' inputs stacked (T*B rows
 That pass runs in the backward of `start`, an identity on the loop's initial state: every step
 depends on it through the recurrence, so autograd reaches it after every step's backward.
 
-Use: `state = lwg.start(state)`; inside `with lwg.frozen():` call `lwg.record(t, inputs)` and
-`outputs = lwg.tap(t, outputs)` around each step. The step must treat rows independently and
-be deterministic given its inputs (noise passed in), as RSSM.filter_step is.
+Use (RSSM.observe): `state = lwg.start(state)` before the loop; per step `lwg.record(t, inputs)`,
+the step itself inside `with lwg.frozen():`, then `outputs = lwg.tap(t, outputs)`. The step must
+treat rows independently and be deterministic given its inputs (noise passed in), as
+RSSM.filter_step is.
 """
 
 from __future__ import annotations
