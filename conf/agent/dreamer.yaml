@@ -71,12 +71,13 @@ compute_dtype: bfloat16 # imagination + actor-critic matmuls (reference: bfloat1
 compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm.py): on CPU about
                         # 1.5x faster bfloat16 updates (cpu preset 0.50-0.68 -> 0.33-0.39 s), 1.2x
                         # in float32 (experiments/results/bench_peers.txt);
-                        # the first compiled update takes 30-60 s cold, 5-25 s from inductor's
+                        # the first compiled update takes 30-60 s cold, 4-25 s from inductor's
                         # on-disk cache (~/.cache/f1exp/torchinductor); reported as
                         # train/compile_seconds. false: eager
 compile_after: 50       # updates run eagerly before compiling (short runs and tests never compile)
-compile_mlps: false     # also compile every MLP (encoder, decoder, heads) for the update: no gain
-                        # measured at bench_peers' sizes, +10-15 s of compiling
+compile_mlps: false     # also compile every MLP (encoder, decoder, heads) for the update, +5-15 s
+                        # of compiling: 1.03-1.06x in one A/B and one bench_peers run, no gain in
+                        # an earlier bench_peers run (README Speed); off until confirmed
 cpu_memory:             # glibc malloc keeps freed memory (f1exp/dreamer/cpu_memory.py), CPU only
   retain: true
   mmap_threshold: 1073741824   # bytes: allocations below come from the heap

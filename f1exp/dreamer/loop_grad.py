@@ -17,8 +17,9 @@ which one backward of the step run once on all T steps' inputs stacked (T*B rows
 That pass runs in the backward of `start`, an identity on the loop's initial state: every step
 depends on it through the recurrence, so autograd reaches it after every step's backward.
 
-Use (RSSM.observe): `state = lwg.start(state)` before the loop; per step `lwg.record(t, inputs)`,
-the step itself inside `with lwg.frozen():`, then `outputs = lwg.tap(t, outputs)`. The step must
+Use (RSSM.observe): `state = lwg.start(state)` before the loop, the loop inside
+`with lwg.frozen():`, and per step `lwg.record(t, inputs)`, the step, `outputs = lwg.tap(t,
+outputs)`. The step must
 treat rows independently and be deterministic given its inputs (noise passed in), as
 RSSM.filter_step is.
 """

@@ -10,12 +10,15 @@ variables of `classes` each (one-hot, straight-through gradients, 1 % unimix).
 Speed: the sequential loop only holds what must be sequential. Every term that depends on known
 inputs alone (the action embedding, the token half of the posterior's first layer) is computed
 for all T steps before the loop, the prior of all observed steps after it, and the block kernels
-run as one batched matmul. Where is_first is set, deter, stoch and the previous action are reset
+run as one batched matmul. While gradients are taken, the loop's weights get their gradient in
+one pass over all T steps after the backward (agent.rssm.batched_weight_grad, loop_grad.py), not
+once per step. Where is_first is set, deter, stoch and the previous action are reset
 to zero before the step (reference `_observe`), so the initial state is all zeros.
 """
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 
 import torch
@@ -206,28 +209,26 @@ class RSSM(nn.Module):
         uniform = torch.rand(B, T, self.stoch, device=tokens.device)
         lwg = self._loop_weight_grad() if sample else None
         if lwg is not None:
-            deter = lwg.start(deter)
+            deter = lwg.start(deter)  # before freezing: its node takes the weights' gradient
         deters, stochs, posts = [], [], []
-        for t in range(T):
-            if resets[t]:
-                deter, stoch = deter * keep[:, t], stoch * keep[:, t, None]
-            if lwg is not None:
-                inputs = (deter, stoch, act_emb[:, t], token_part[:, t], uniform[:, t])
-                lwg.record(t, inputs)
-                with lwg.frozen():
-                    outputs = self._filter_step(*inputs)
-                deter, stoch, post = lwg.tap(t, outputs)
-            elif sample:
-                deter, stoch, post = self._filter_step(
-                    deter, stoch, act_emb[:, t], token_part[:, t], uniform[:, t]
-                )
-            else:
-                deter = self.core(deter, stoch, act_emb[:, t])
-                post = self.posterior_probs(deter, token_part[:, t])
-                stoch = mode_onehot(post).to(dtype)
-            deters.append(deter)
-            stochs.append(stoch)
-            posts.append(post)
+        with lwg.frozen() if lwg is not None else contextlib.nullcontext():
+            for t in range(T):
+                if resets[t]:
+                    deter, stoch = deter * keep[:, t], stoch * keep[:, t, None]
+                if sample:
+                    inputs = (deter, stoch, act_emb[:, t], token_part[:, t], uniform[:, t])
+                    if lwg is not None:
+                        lwg.record(t, inputs)
+                    deter, stoch, post = self._filter_step(*inputs)
+                    if lwg is not None:
+                        deter, stoch, post = lwg.tap(t, (deter, stoch, post))
+                else:
+                    deter = self.core(deter, stoch, act_emb[:, t])
+                    post = self.posterior_probs(deter, token_part[:, t])
+                    stoch = mode_onehot(post).to(dtype)
+                deters.append(deter)
+                stochs.append(stoch)
+                posts.append(post)
         deter = torch.stack(deters, 1)
         prior = self.prior_probs(deter)
         return deter, torch.stack(stochs, 1), torch.stack(posts, 1), prior
