@@ -13,10 +13,12 @@ Sizes: sheeprl's algo presets XS and S against our model presets of about as man
 the peers' small shape of bench_train.py's docstring on conf/model/cpu.yaml, and size12m. Ours
 runs at equal algorithmic work (agent.imag_last=0: imagination from every replayed state, as
 sheeprl and the reference do) in float32 eager and compiled (agent.compile, the RSSM loop bodies),
-bfloat16 compiled, bfloat16 with every MLP compiled too (agent.compile_mlps), and at our default
-(imag_last=32: only the last 32 of the 64 replayed states start an imagined trajectory; bfloat16,
-compiled). The first warm-up update of a compiled setting compiles (from inductor's on-disk
-cache when an earlier run compiled the same shapes); its seconds are the "compile s" column.
+bfloat16 compiled, bfloat16 with every MLP compiled too (agent.compile_mlps), the same with the
+world model's update in bfloat16 too (agent.compute_world_model, as the reference computes), and
+at our default (imag_last=32: only the last 32 of the 64 replayed states start an imagined
+trajectory; bfloat16, compiled with the MLPs, world model in float32). The first warm-up update
+of a compiled setting compiles (from inductor's on-disk cache when an earlier run compiled the
+same shapes); its seconds are the "compile s" column.
 
 Repeats are interleaved (ours, sheeprl, sheeprl, ours, ...), each with --warmup untimed updates
 and --updates timed ones; the table gives medians (and minima) over every timed update and the
@@ -49,11 +51,19 @@ OURS = {"XS": ("cpu", PEERS_SMALL), "S": ("size12m", [])}
 # Our agent settings: (label, overrides of conf/agent/dreamer.yaml). Compiled ones compile at
 # their first warm-up update (compile_after=0); the table reports that update's seconds.
 EQUAL = ["imag_last=0"]  # equal algorithmic work: imagination from every replayed state
+BF16 = ["compute_dtype=bfloat16", "compile_after=0"]
 SETTINGS = [
-    ("ours f32, eager", [*EQUAL, "compute_dtype=float32", "compile=false"]),
-    ("ours f32, compiled", [*EQUAL, "compute_dtype=float32", "compile_after=0"]),
-    ("ours bf16, compiled", [*EQUAL, "compute_dtype=bfloat16", "compile_after=0"]),
-    ("ours bf16, compiled + MLPs", [*EQUAL, "compile_after=0", "compile_mlps=true"]),
+    ("ours f32, eager", [*EQUAL, "compute_dtype=float32", "compile=false", "compile_mlps=false"]),
+    (
+        "ours f32, compiled",
+        [*EQUAL, "compute_dtype=float32", "compile_after=0", "compile_mlps=false"],
+    ),
+    ("ours bf16, compiled", [*EQUAL, *BF16, "compile_mlps=false", "compute_world_model=false"]),
+    (
+        "ours bf16, compiled + MLPs",
+        [*EQUAL, *BF16, "compile_mlps=true", "compute_world_model=false"],
+    ),
+    ("ours bf16 + world model", [*EQUAL, *BF16, "compile_mlps=true", "compute_world_model=true"]),
     ("ours default", ["compile_after=0"]),  # imag_last=32, bfloat16, compiled
 ]
 

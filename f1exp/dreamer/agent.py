@@ -83,13 +83,16 @@ class DreamerAgent:
         if self.device.type == "cpu" and m.retain:
             retain_freed_memory(m.mmap_threshold, m.trim_threshold, m.top_pad)
 
-    def autocast(self):
+    def autocast(self, enabled: bool = True):
         """Matmuls in the compute dtype (reference: bfloat16 compute, float32 parameters);
-        distributions and losses cast their inputs to float32. Used for imagination and the
-        actor-critic heads (batches of B x T x H rows); the world model's sequential filter runs
-        on only B rows per step, where casts cost more than bfloat16 saves, so it stays float32."""
+        distributions and losses cast their inputs to float32. Always used for imagination and
+        the actor-critic (batches of B x T x H rows); for the world model's update only with
+        agent.compute_world_model, since its sequential filter runs on only B rows per step,
+        where bfloat16 pays at size12m but not at the cpu preset (README Speed)."""
         return torch.autocast(
-            self.device.type, dtype=self.compute_dtype, enabled=self.compute_dtype != torch.float32
+            self.device.type,
+            dtype=self.compute_dtype,
+            enabled=enabled and self.compute_dtype != torch.float32,
         )
 
     # ----- parameters -----
@@ -216,7 +219,8 @@ class DreamerAgent:
         start = time.perf_counter()
         batch = self._to_device(batch)
         self.modules.train()
-        wm_loss, metrics, (deter, stoch, feat) = self.wm.loss(batch)
+        with self.autocast(enabled=bool(self.cfg.compute_world_model)):
+            wm_loss, metrics, (deter, stoch, feat) = self.wm.loss(batch)
         with self.autocast():
             ac_loss, ac_metrics, ret_stats = self.ac.loss(self.wm, deter, stoch, feat, batch)
         metrics.update(ac_metrics)

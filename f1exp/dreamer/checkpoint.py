@@ -87,6 +87,7 @@ ADDED_SETTINGS = {
     "agent.actor_input_grad": True,
     "agent.compile_after": 0,  # agent.compile used to compile from the first update
     "agent.compile_mlps": False,
+    "agent.compute_world_model": False,  # the world model's update ran in float32
     "agent.rssm.batched_weight_grad": True,  # the same maths either way
 }
 # Encoder nodes saved with a `name` (before encoders were chosen by `_target_`).

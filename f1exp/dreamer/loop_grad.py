@@ -40,6 +40,12 @@ class LoopWeightGrad:
     ):
         self.step = step
         self.weights = [w for w in weights if w.requires_grad]
+        # The recompute runs inside the backward, outside the loop's autocast region: it enters
+        # the same one, so that it computes the step the loop ran (same dtype, same values).
+        device = self.weights[0].device.type if self.weights else "cpu"
+        self.autocast = torch.autocast(
+            device, torch.get_autocast_dtype(device), torch.is_autocast_enabled(device)
+        )
         self.inputs: dict[int, tuple[torch.Tensor, ...]] = {}
         self.out_grads: dict[int, tuple[torch.Tensor, ...]] = {}
 
@@ -66,7 +72,7 @@ class LoopWeightGrad:
         inputs = [torch.cat(col) for col in zip(*(self.inputs[t] for t in steps), strict=True)]
         grads = [torch.cat(col) for col in zip(*(self.out_grads[t] for t in steps), strict=True)]
         self.out_grads = {}  # a second backward (retain_graph) records afresh
-        with torch.enable_grad():
+        with torch.enable_grad(), self.autocast:
             outputs = self.step(*inputs)
             return list(torch.autograd.grad(outputs, self.weights, grads, allow_unused=True))
 

@@ -12,13 +12,16 @@ inputs alone (the action embedding, the token half of the posterior's first laye
 for all T steps before the loop, the prior of all observed steps after it, and the block kernels
 run as one batched matmul. While gradients are taken, the loop's weights get their gradient in
 one pass over all T steps after the backward (agent.rssm.batched_weight_grad, loop_grad.py), not
-once per step. Where is_first is set, deter, stoch and the previous action are reset
-to zero before the step (reference `_observe`), so the initial state is all zeros.
+once per step; under autocast (agent.compute_world_model) it runs on the weights cast once to
+the compute dtype, not at every step. Where is_first is set, deter, stoch and the previous
+action are reset to zero before the step (reference `_observe`), so the initial state is all
+zeros.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 from collections.abc import Callable
 
 import torch
@@ -128,6 +131,11 @@ class RSSM(nn.Module):
         self._filter_step = (
             torch.compile(self.filter_step, dynamic=False) if enabled else self.filter_step
         )
+        self._filter_step_with = (
+            torch.compile(self.filter_step_with, dynamic=False)
+            if enabled
+            else self.filter_step_with
+        )
         self._img_step = torch.compile(self.img_step, dynamic=False) if enabled else self.img_step
 
     # ----- state helpers -----
@@ -212,6 +220,12 @@ class RSSM(nn.Module):
             deter = lwg.start(deter)  # before freezing: its node takes the weights' gradient
         deters, stochs, posts = [], [], []
         with lwg.frozen() if lwg is not None else contextlib.nullcontext():
+            step = self._filter_step
+            if sample and dtype != torch.float32:
+                # Under autocast every step would cast every weight again (inside a compiled
+                # step too); cast them once here. Frozen (lwg), the copies carry no gradient.
+                low = {n: p.to(dtype) for n, p in self.named_parameters()}
+                step = functools.partial(self._filter_step_with, low)
             for t in range(T):
                 if resets[t]:
                     deter, stoch = deter * keep[:, t], stoch * keep[:, t, None]
@@ -219,7 +233,7 @@ class RSSM(nn.Module):
                     inputs = (deter, stoch, act_emb[:, t], token_part[:, t], uniform[:, t])
                     if lwg is not None:
                         lwg.record(t, inputs)
-                    deter, stoch, post = self._filter_step(*inputs)
+                    deter, stoch, post = step(*inputs)
                     if lwg is not None:
                         deter, stoch, post = lwg.tap(t, (deter, stoch, post))
                 else:
@@ -253,6 +267,12 @@ class RSSM(nn.Module):
         deter = self.core(deter, stoch, act_emb)
         post = self.posterior_probs(deter, token_part)
         return deter, sample_onehot(post, uniform).to(deter.dtype), post
+
+    forward = filter_step  # one filter step: what functional_call runs in `filter_step_with`
+
+    def filter_step_with(self, params: dict[str, torch.Tensor], *inputs: torch.Tensor):
+        """`filter_step` with the given tensors in place of the parameters of the same names."""
+        return torch.func.functional_call(self, params, inputs)
 
     def obs_core(
         self,

@@ -10,10 +10,11 @@ from f1exp.dreamer.checkpoint import CheckpointError, load_checkpoint, save_chec
 
 def old_style(cfg, encoder_name: str, decoder: dict | None) -> dict:
     """The saved config as f1exp wrote it before: `encoder.name`, `encoder.decoder.target`,
-    no agent.learner, no agent.actor_input_grad, agent.compile_after, agent.compile_mlps or
-    agent.rssm.batched_weight_grad."""
+    no agent.learner, no agent.actor_input_grad, agent.compile_after, agent.compile_mlps,
+    agent.compute_world_model or agent.rssm.batched_weight_grad."""
     old = OmegaConf.to_container(cfg, resolve=True)
-    for key in ("learner", "policy", "actor_input_grad", "compile_after", "compile_mlps"):
+    added = ("actor_input_grad", "compile_after", "compile_mlps", "compute_world_model")
+    for key in ("learner", "policy", *added):
         old["agent"].pop(key)
     old["agent"]["rssm"].pop("batched_weight_grad")
     enc = {k: v for k, v in old["encoder"].items() if k not in ("_target_", "_partial_", "decoder")}
@@ -44,6 +45,7 @@ def test_an_old_checkpoint_loads_into_the_same_agent(
     saved = payload["config"]
     assert saved["agent"]["actor_input_grad"] is True  # how the old runs trained
     assert saved["agent"]["compile_after"] == 0 and saved["agent"]["compile_mlps"] is False
+    assert saved["agent"]["compute_world_model"] is False
     assert saved["agent"]["rssm"]["batched_weight_grad"] is True
     rebuilt = build_agent(OmegaConf.create(saved), space, helpers.act_space)
     assert type(rebuilt.wm.decoder).__name__ == decoder_class

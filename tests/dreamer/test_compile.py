@@ -52,3 +52,20 @@ def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog):
     assert caplog.text.count("torch.compile failed") == 1
     assert not agent.compiled and out["train/updates"] == 1.0
     assert "train/compile_seconds" not in out
+
+
+def test_compiled_bfloat16_world_model_update_matches_the_eager_one(space, helpers):
+    """agent.compute_world_model: the filter on weights cast once (torch.func.functional_call)
+    compiles, and its world-model loss agrees with eager's to bfloat16 precision."""
+    settings = dict(compute_dtype="bfloat16", compute_world_model="true", imag_last=4)
+    eager = make_agent(space, helpers, compile="false", **settings)
+    compiled = make_agent(space, helpers, compile="true", compile_after=0, **settings)
+    batch = helpers.random_batch(space, B=3, T=8)
+    with inductor_config.patch(fallback_random=True):
+        torch.manual_seed(7)
+        want = eager.train_step(batch)
+        torch.manual_seed(7)
+        got = compiled.train_step(batch)
+    assert compiled.compiled and not compiled.compile_failed
+    for key in ("loss/world_model", "loss/decoder", "world_model/kl"):
+        assert got[key] == pytest.approx(want[key], rel=2e-2), key

@@ -79,28 +79,38 @@ def test_frozen_weights_require_grad_again_after_an_exception():
     assert all(p.requires_grad for p in net.parameters())
 
 
-def test_world_model_gradients_match_with_and_without_the_batched_pass(space, helpers):
+# (compute dtype, tolerance of each gradient's relative error): in bfloat16 the loop sums 12
+# bfloat16 products per weight, the batched pass one product accumulated in float32.
+DTYPES = {"float32": 1e-4, "bfloat16": 3e-2}
+
+
+@pytest.mark.parametrize("dtype", DTYPES)
+def test_world_model_gradients_match_with_and_without_the_batched_pass(space, helpers, dtype):
     """Every world-model parameter's gradient (and the loss) on a batch with a reset in the
-    middle of a sequence (random_batch): batched_weight_grad on == off."""
-    cfg = helpers.make_cfg()
+    middle of a sequence (random_batch): batched_weight_grad on == off, in float32 and with the
+    world model under bfloat16 autocast (agent.compute_world_model)."""
+    cfg = helpers.make_cfg(compute_dtype=dtype, compute_world_model="true")
     agent = build_agent(cfg, space, helpers.act_space)
     batch = agent._to_device(helpers.random_batch(space, 3, 12))
     results = {}
     for batched in (False, True):
         agent.wm.rssm.batched_weight_grad = batched
         torch.manual_seed(5)
-        total, _, _ = agent.wm.loss(batch)
+        with agent.autocast():
+            total, _, (deter, _, _) = agent.wm.loss(batch)
+        assert deter.dtype == getattr(torch, dtype)
         agent.opt.zero_grad()
         total.backward()
         grads = {n: p.grad.clone() for n, p in agent.wm.named_parameters() if p.grad is not None}
         results[batched] = (total.item(), grads)
     (loss_plain, plain), (loss_batched, batched) = results[False], results[True]
-    assert loss_batched == pytest.approx(loss_plain, rel=1e-6)
+    assert loss_batched == pytest.approx(loss_plain, rel=1e-6)  # the same forward
     assert plain.keys() == batched.keys()
     loop_params = {n for n in plain if n.startswith("rssm.") and "prior" not in n}
     assert {"rssm.gru.weight", "rssm.hid_shared.weight", "rssm.post_logit.weight"} <= loop_params
     for name, grad in plain.items():
-        torch.testing.assert_close(batched[name], grad, rtol=1e-4, atol=1e-7, msg=name)
+        err = (batched[name] - grad).norm() / grad.norm().clamp_min(1e-12)
+        assert err <= DTYPES[dtype], (name, err.item())
 
 
 def test_no_batched_pass_without_gradients(space, helpers):

@@ -85,3 +85,28 @@ def test_block_linear_keeps_blocks_independent():
     assert changed.tolist() == [i // 6 == 1 for i in range(24)]  # only block 1 of the output
     # Each block is an ordinary linear map of its slice.
     assert torch.allclose(y[:, 6:12], x[:, 4:8] @ layer.weight[1] + layer.bias[6:12], atol=1e-6)
+
+
+def test_cast_once_filter_step_equals_the_autocast_one(space, helpers):
+    """Under bfloat16 autocast observe runs the step on weights cast once per sequence
+    (filter_step_with); autocast casting them at every matmul gives the same numbers."""
+    rssm = build_agent(helpers.make_cfg(), space, helpers.act_space).wm.rssm
+    B, bf16 = 5, torch.bfloat16
+    gen = torch.Generator().manual_seed(3)
+    stoch = torch.nn.functional.one_hot(
+        torch.randint(rssm.classes, (B, rssm.stoch), generator=gen), rssm.classes
+    )
+    inputs = (
+        torch.randn(B, rssm.deter, generator=gen).to(bf16),
+        stoch.to(bf16),
+        torch.randn(B, rssm.hidden, generator=gen).to(bf16),
+        torch.randn(B, rssm.hidden, generator=gen).to(bf16),
+        torch.rand(B, rssm.stoch, generator=gen),
+    )
+    with torch.no_grad(), torch.autocast("cpu", dtype=bf16):
+        want = rssm.filter_step(*inputs)
+        low = {n: p.to(bf16) for n, p in rssm.named_parameters()}
+        got = rssm.filter_step_with(low, *inputs)
+    assert [x.dtype for x in got] == [bf16, bf16, torch.float32]  # probs in float32
+    for g, w in zip(got, want, strict=True):
+        assert torch.equal(g, w)
