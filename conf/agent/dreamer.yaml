@@ -80,7 +80,7 @@ compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm
 compile_after: 50       # updates run eagerly before compiling (short runs and tests never compile)
 compile_mlps: true      # also compile every MLP (encoder, decoder, heads) for the update, +5-15 s
                         # of compiling: 1.03x at size12m, 1.06x at the cpu preset (interleaved A/B,
-                        # README Speed)
+                        # README Results, update cost)
 cpu_memory:             # glibc malloc keeps freed memory (f1exp/dreamer/cpu_memory.py), CPU only
   retain: true
   mmap_threshold: 1073741824   # bytes: allocations below come from the heap

@@ -88,7 +88,8 @@ class DreamerAgent:
         distributions and losses cast their inputs to float32. Always used for imagination and
         the actor-critic (batches of B x T x H rows); for the world model's update only with
         agent.compute_world_model, since its sequential filter runs on only B rows per step,
-        where bfloat16 pays at size12m but not at the cpu preset (README Speed)."""
+        where bfloat16 pays at size12m but not at the cpu preset (README Results, update
+        cost)."""
         return torch.autocast(
             self.device.type,
             dtype=self.compute_dtype,

@@ -4,7 +4,8 @@ Autograd through a T-step loop takes each weight's gradient once per step. For t
 model's filter that is T matmuls with an inner dimension of B = 16 rows, each writing a
 weight-sized result that is then added to a running sum: memory-bound work, about half of the
 filter's forward + backward at size12m (0.91 s against 0.45 s with the weights frozen, measured
-on one loaded thread; the whole update gains 1.04x on a quiet machine, README Speed).
+on one loaded thread; the whole update gains 1.04x on a quiet machine: README Results, update
+cost).
 
 `LoopWeightGrad` runs the loop with the step's weights frozen instead, so the loop's backward
 computes the gradients of the states and inputs alone. It records each step's inputs (their
