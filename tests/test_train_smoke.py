@@ -1,14 +1,17 @@
 """The trainer end to end in real subprocesses: TensorBoard tags, checkpoint, resume, SIGKILL."""
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
+REPO = Path(__file__).resolve().parents[1]
 REQUIRED_TAGS = {
     "episode/return",
     "episode/length",
@@ -190,17 +193,40 @@ def wait_for_checkpoint(run_dir, proc, timeout=300):
     return ckpt
 
 
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
-def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum):
+UV = os.environ.get("UV") or shutil.which("uv")  # `uv run` tells its children where it is
+
+
+@pytest.mark.parametrize(
+    ("signum", "under_uv"),
+    [(signal.SIGTERM, False), (signal.SIGINT, False), (signal.SIGINT, True)],
+    ids=["SIGTERM", "SIGINT", "ctrl_c_under_uv_run"],
+)
+def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum, under_uv):
+    """ctrl_c_under_uv_run: the README's `uv run f1exp-train` and a terminal's Ctrl-C, i.e.
+    SIGINT to the whole process group, uv included (which forwards a second copy)."""
     import torch
 
+    if under_uv and UV is None:
+        pytest.skip("uv is not on PATH")
     run_dir = tmp_path / "stopped"
     cmd = train_cmd(run_dir, "trainer.steps=100000", "trainer.checkpoint_every=100",
                     "trainer.eval_every=100")  # fmt: skip
-    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    if under_uv:
+        cmd = [UV, "run", "--no-sync", "python", *cmd[1:]]
+    proc = subprocess.Popen(
+        cmd,
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+        cwd=REPO,
+        start_new_session=under_uv,  # a process group of its own, as a terminal's job has
+    )
     ckpt = wait_for_checkpoint(run_dir, proc)
     time.sleep(2.0)  # past the periodic checkpoint, into updates
-    proc.send_signal(signum)
+    if under_uv:
+        os.killpg(proc.pid, signum)
+    else:
+        proc.send_signal(signum)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 128 + signum, err[-3000:]
     name = signal.Signals(signum).name

@@ -17,6 +17,9 @@ checkpoint_minutes: 30.0 # ... or wall-clock minutes, whichever comes first (nul
 # what SLURM / docker stop send, and what submitit has SLURM send before a time-out (the
 # job is then requeued and resumes: hydra/launcher=submitit_slurm)
 stop_signals: [SIGINT, SIGTERM, SIGUSR2]
+# s: a second Ctrl-C this long after the first stops at once, without a checkpoint; sooner it is
+# the same Ctrl-C arriving twice (under `uv run` the terminal's and the one uv forwards)
+second_ctrl_c_after: 1.0
 # What f1exp-train returns to a sweeper, from the final evaluation: progress (mean laps driven,
 # higher is better) or lap_time (mean lap time in s, eval.time_limit for a run without a lap;
 # lower is better)

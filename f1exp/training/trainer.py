@@ -143,7 +143,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     def training_seconds() -> float:  # over every session of the run
         return seconds_before + time.time() - started
 
-    with StopOnSignal(list(t.stop_signals)) as stop:  # finish the step, checkpoint, stop
+    # finish the step, checkpoint, stop
+    with StopOnSignal(list(t.stop_signals), float(t.second_ctrl_c_after)) as stop:
         try:
             while counters.step < int(t.steps) and not stop:
                 explore = counters.step >= int(t.prefill_steps)
@@ -230,6 +231,7 @@ def train_objective(cfg: DictConfig, run_dir: Path) -> Outcome:
 RESUME_OVERRIDES = (
     "trainer.steps",
     "trainer.torch_threads",
+    "trainer.second_ctrl_c_after",
     "device",
     "agent.compile",
     "agent.compile_after",

@@ -1,5 +1,6 @@
 import os
 import signal
+import time
 
 import pytest
 
@@ -15,11 +16,26 @@ def test_the_first_signal_asks_to_stop(signum):
 
 
 def test_a_second_ctrl_c_stops_at_once():
-    with StopOnSignal() as stop:
+    with StopOnSignal(repeat_after=0.05) as stop:
         os.kill(os.getpid(), signal.SIGINT)
         assert stop
+        time.sleep(0.1)
         with pytest.raises(KeyboardInterrupt):
             os.kill(os.getpid(), signal.SIGINT)
+
+
+def test_one_ctrl_c_delivered_twice_still_stops_cleanly():
+    """Under `uv run` one Ctrl-C arrives twice within milliseconds (the terminal's to the
+    process group and uv's forwarded copy): the pair asks to stop once, it does not abort."""
+    with StopOnSignal(repeat_after=60.0) as stop:
+        os.kill(os.getpid(), signal.SIGINT)
+        os.kill(os.getpid(), signal.SIGINT)
+        assert stop.signum == signal.SIGINT
+
+
+def test_a_negative_repeat_window_names_the_key():
+    with pytest.raises(ValueError, match="trainer.second_ctrl_c_after"):
+        StopOnSignal(repeat_after=-1.0)
 
 
 def test_the_handlers_are_put_back():
