@@ -69,8 +69,8 @@ opt:
 compute_dtype: bfloat16 # imagination + actor-critic matmuls (reference: bfloat16 compute, float32
                         # parameters) | float32
 compute_world_model: false  # true: the world model's update in compute_dtype too, as the
-                        # reference (the filter's weights cast once per update): 1.08x faster at
-                        # size12m, 0.95x at the cpu preset, whose 16-row steps gain nothing
+                        # reference (the filter's weights cast once per sequence): faster at
+                        # size12m, slower at the cpu preset (README Results, update cost)
 compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm.py): on CPU about
                         # 1.5x faster bfloat16 updates (cpu preset 0.50-0.68 -> 0.33-0.39 s), 1.2x
                         # in float32 (experiments/results/bench_peers.txt);
@@ -79,8 +79,7 @@ compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm
                         # train/compile_seconds. false: eager
 compile_after: 50       # updates run eagerly before compiling (short runs and tests never compile)
 compile_mlps: true      # also compile every MLP (encoder, decoder, heads) for the update, +5-15 s
-                        # of compiling: 1.03x at size12m, 1.06x at the cpu preset (interleaved A/B,
-                        # README Results, update cost)
+                        # of compiling; faster at every preset measured (README Results, update cost)
 cpu_memory:             # glibc malloc keeps freed memory (f1exp/dreamer/cpu_memory.py), CPU only
   retain: true
   mmap_threshold: 1073741824   # bytes: allocations below come from the heap

@@ -1,6 +1,6 @@
 # DreamerV3 size12m (reference configs.yaml): RSSM deter 2048, hidden 256, 32 x 16 latents, MLPs 256.
-# At this size agent.compute_world_model=true (the world model in bfloat16 too) makes an update
-# 1.08-1.11x faster (README Results, update cost); the smaller presets gain nothing from it.
+# At this size agent.compute_world_model=true (the world model in bfloat16 too) makes updates
+# faster (README Results, update cost); the smaller presets gain nothing from it.
 deter: 2048
 hidden: 256
 stoch: 32

@@ -12,8 +12,8 @@ inputs alone (the action embedding, the token half of the posterior's first laye
 for all T steps before the loop, the prior of all observed steps after it, and the block kernels
 run as one batched matmul. While gradients are taken, the loop's weights get their gradient in
 one pass over all T steps after the backward (agent.rssm.batched_weight_grad, loop_grad.py), not
-once per step; under autocast (agent.compute_world_model) it runs on the weights cast once to
-the compute dtype, not at every step. Where is_first is set, deter, stoch and the previous
+once per step; under autocast (agent.compute_world_model) the loop runs on the weights cast
+once to the compute dtype, not at every step. Where is_first is set, deter, stoch and the previous
 action are reset to zero before the step (reference `_observe`), so the initial state is all
 zeros.
 """

@@ -29,10 +29,12 @@ class RunStopped(Exception):
 
 
 class StopOnSignal:
-    """Within the block, the given signals set `signum` instead of acting at once."""
+    """Within the block, the given signals set `signum` instead of acting at once; a SIGINT
+    `repeat_after` s or more after the first signal raises KeyboardInterrupt (the trainer passes
+    trainer.second_ctrl_c_after)."""
 
     def __init__(
-        self, signals: Sequence[str] = ("SIGINT", "SIGTERM"), repeat_after: float = 1.0
+        self, signals: Sequence[str] = ("SIGINT", "SIGTERM"), repeat_after: float = 0.0
     ) -> None:
         unknown = [s for s in signals if not hasattr(signal, str(s))]
         if unknown:
