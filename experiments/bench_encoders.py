@@ -16,13 +16,13 @@ torch.set_num_threads is called before any other torch work.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from pathlib import Path
 
-from machine import cpu_model  # experiments/machine.py: run as a script from here
 from synthetic import random_batch  # experiments/synthetic.py
+
+from f1exp.machine import load_average, machine_line
 
 REPO = Path(__file__).resolve().parents[1]
 ENCODERS = ["mlp", "cnn_polar", "cnn_bev", "conv1d"]
@@ -99,6 +99,7 @@ def measure(name: str, args: argparse.Namespace, torch, act_space) -> tuple:
 
 def main() -> None:
     args = parse_args()
+    load_before = load_average()
     import torch  # noqa: E402  (threads first, before torch builds its pools)
 
     torch.set_num_threads(args.threads)
@@ -111,11 +112,10 @@ def main() -> None:
     B, T = args.batch, args.length
 
     print(
-        f"machine: {cpu_model()}, {len(os.sched_getaffinity(0))} cores usable, "
+        f"{machine_line(load_before)}; "
         f"torch {torch.__version__}, {torch.get_num_threads()} threads, model {args.model}, "
         f"decoder {args.decoder}, batch {B} x {T}, warmup {args.warmup}, repeats "
-        f"{args.repeats} (train_step {args.train_repeats}), "
-        f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}"
+        f"{args.repeats} (train_step {args.train_repeats})"
     )
     head = (
         f"{'encoder':10s} {'tokens':>7s} {'enc params':>11s} {'WM params':>11s} {'total':>11s} "

@@ -38,8 +38,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from machine import cpu_model  # experiments/machine.py: run as a script from here
 from synthetic import random_batch  # experiments/synthetic.py
+
+from f1exp.machine import load_average, machine_line
 
 REPO = Path(__file__).resolve().parents[1]
 DRIVER = Path(__file__).resolve().parent / "peers" / "sheeprl_driver.py"
@@ -152,7 +153,7 @@ def main() -> None:
     from f1exp.dreamer import build_agent
 
     python = sheeprl_python()
-    load_before = os.getloadavg()
+    load_before = load_average()
     obs_space = gym.spaces.Dict(
         {
             "lidar": gym.spaces.Box(0.0, 1.0, (args.beams,), np.float32),
@@ -206,11 +207,9 @@ def main() -> None:
 
     info = next(iter(peers.values()))
     print(
-        f"machine: {cpu_model()}, {len(os.sched_getaffinity(0))} cores usable, "
+        f"{machine_line(load_before)}; "
         f"{args.threads} threads each side, batch {B} x {T}, {args.repeats} interleaved repeats x "
-        f"({args.warmup} warm-up + {args.updates} timed updates), load average before "
-        f"{' '.join(f'{x:.2f}' for x in load_before)}, after "
-        f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}"
+        f"({args.warmup} warm-up + {args.updates} timed updates)"
     )
     print(
         f"ours: torch {torch.__version__}, conf agent=dreamer encoder=mlp (keys lidar, speed), "

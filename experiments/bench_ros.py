@@ -34,7 +34,7 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "experiments"))
-from machine import cpu_model  # noqa: E402
+from f1exp.machine import load_average, machine_line  # noqa: E402
 
 WARMUP = 50  # scans not counted (first-call allocations, discovery settling)
 # The transport's floor: a node that answers each scan at once with an empty command.
@@ -195,7 +195,7 @@ def main() -> None:
             print(f"agent=dreamer skipped: f1exp.dreamer does not import ({e})")
             agents.remove("dreamer")
     runs: dict[tuple[str, str], list[tuple[float, float, float, int, int]]] = {}
-    load_before = os.getloadavg()[0]
+    load_before = load_average()
     for _ in range(args.repeats):  # interleaved, so slow phases of a shared machine spread out
         for transport in args.transports:
             for agent in agents:
@@ -215,9 +215,9 @@ def main() -> None:
                 )
     tmp.cleanup()
     print(
-        f"\nscan -> /drive latency over loopback, {args.hz:g} Hz, 1080 beams, {cpu_model()}, "
-        f"{os.cpu_count()} CPUs, nice {args.nice}, load average {load_before:.1f} before, "
-        f"{os.getloadavg()[0]:.1f} after; median of {args.repeats} runs "
+        f"\n{machine_line(load_before)}\n"
+        f"scan -> /drive latency over loopback, {args.hz:g} Hz, 1080 beams, "
+        f"nice {args.nice}; median of {args.repeats} runs "
         f"(each: p50 / p99 / max of {args.scans - WARMUP} scans)"
     )
     print(

@@ -29,17 +29,16 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import statistics
 import time
 
 import mujoco
 import numpy as np
 from hydra.utils import instantiate
-from machine import cpu_model  # experiments/machine.py: run as a script from here
 
 from f1exp.config import REPO_ROOT, group_option
 from f1exp.envs.factory import build_lidar
+from f1exp.machine import load_average, machine_line
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.raycast import RayCaster
 from f1exp.sim.scene import RayScene
@@ -74,10 +73,8 @@ class Clock:
         self.wall += time.perf_counter() - self._w
 
 
-def machine() -> str:
-    model = cpu_model()
-    load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
-    return f"{model}, {os.cpu_count()} cores, load average {load}; mujoco {mujoco.__version__}"
+def machine(load_before: tuple[float, float, float]) -> str:
+    return f"{machine_line(load_before)}; mujoco {mujoco.__version__}"
 
 
 def tracks(names: list[str]) -> dict:
@@ -230,6 +227,7 @@ def bench_workers(overrides: list[str], args, workers: int) -> float:
 
 
 def main() -> None:
+    load_before = load_average()
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument(
         "--backends", nargs="+", default=["mujoco", "single_track"], help="conf/sim/<name>.yaml"
@@ -257,7 +255,7 @@ def main() -> None:
     env_cfg.lidar.noise_std = 0.0
     lidar = build_lidar(env_cfg)
     vehicle = instantiate(group_option("vehicle", "f1tenth"))
-    print(f"machine: {machine()}")
+    print(machine(load_before))
     print(f"LiDAR: {lidar.beams} beams, fov {lidar.fov} rad, max range {lidar.max_range} m")
     print("steps/s: control steps (step + scan) per CPU second / per wall second; scan and")
     print("physics step: CPU time\n")

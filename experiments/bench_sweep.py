@@ -13,7 +13,6 @@ Run it alone: anything else on the machine takes cores from the parallel jobs fi
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import subprocess
 import sys
@@ -21,7 +20,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from machine import cpu_model  # experiments/machine.py: run as a script from here
+from f1exp.machine import load_average, machine_line
 
 SMOKE = ["experiments=smoke", "trainer.steps=200", "trainer.prefill_steps=100"]
 SMOKE += ["trainer.eval_every=200"]
@@ -44,6 +43,7 @@ def main() -> None:
     ap.add_argument("--n-jobs", type=int, default=2, help="joblib: jobs at a time")
     ap.add_argument("--repeats", type=int, default=3, help="interleaved rounds")
     args = ap.parse_args()
+    load_before = load_average()
     launchers = {
         "basic (one at a time)": [],
         f"joblib, n_jobs={args.n_jobs}": [
@@ -58,7 +58,7 @@ def main() -> None:
             for k, (name, launcher) in enumerate(launchers.items()):
                 times[name].append(sweep(launcher, args.jobs, Path(tmp) / f"{r}_{k}"))
     print(
-        f"machine: {cpu_model()}, {len(os.sched_getaffinity(0))} cores usable; "
+        f"{machine_line(load_before)}; "
         f"{args.jobs} smoke jobs (200 env steps) per sweep, {args.repeats} interleaved rounds"
     )
     print("| launcher | sweep wall clock, median (min-max) | speed-up |")

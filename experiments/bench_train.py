@@ -17,13 +17,13 @@ called before any other torch work, so the thread pools really have that size.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from pathlib import Path
 
-from machine import cpu_model  # experiments/machine.py: run as a script from here
 from synthetic import random_batch  # experiments/synthetic.py
+
+from f1exp.machine import load_average, machine_line
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -70,6 +70,7 @@ def parse_args() -> argparse.Namespace:
 
 def main() -> None:
     args = parse_args()
+    load_before = load_average()
     import torch  # noqa: E402  (threads first, before torch builds its pools)
 
     torch.set_num_threads(args.threads)
@@ -143,11 +144,10 @@ def main() -> None:
         )
 
     print(
-        f"machine: {cpu_model()}, {len(os.sched_getaffinity(0))} cores usable, "
+        f"{machine_line(load_before)}; "
         f"torch {torch.__version__}, {torch.get_num_threads()} threads, "
         f"compute_dtype {agent_cfg.compute_dtype}, compile {agent_cfg.compile} "
-        f"(first update {', '.join(f'{r[1]} {r[-1]:.1f} s' for r in rows)}), batch {B} x {T}, "
-        f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}"
+        f"(first update {', '.join(f'{r[1]} {r[-1]:.1f} s' for r in rows)}), batch {B} x {T}"
     )
     head = (
         f"{'preset':8s} {'deter/hid/cls/units':>20s} {'WM':>10s} {'actor':>9s} "

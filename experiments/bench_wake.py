@@ -26,7 +26,8 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "experiments"))
 from bench_ros import dreamer_checkpoint  # noqa: E402
-from machine import cpu_model  # noqa: E402
+
+from f1exp.machine import load_average, machine_line  # noqa: E402
 
 WARMUP = 30  # calls not counted per run
 
@@ -99,7 +100,7 @@ def main() -> None:
     drivers = policies(["~track", "~sim", *args.overrides], Path(tmp.name))
     rng = np.random.default_rng(0)
     runs: dict[tuple[str, str], list[tuple[float, float]]] = {}
-    load_before = os.getloadavg()[0]
+    load_before = load_average()
     for _ in range(args.repeats):  # interleaved: slow phases of a shared machine spread out
         for name, (policy, env) in drivers.items():
             for label, wait in WAITS.items():
@@ -108,8 +109,8 @@ def main() -> None:
                     (float(np.median(t)), float(np.percentile(t, 99)))
                 )
     print(
-        f"\nPolicy.act after a wait, 1 torch thread, {cpu_model()}, {os.cpu_count()} CPUs, load "
-        f"average {load_before:.1f} before, {os.getloadavg()[0]:.1f} after; median over "
+        f"\n{machine_line(load_before)}\n"
+        f"Policy.act after a wait, 1 torch thread; median over "
         f"{args.repeats} runs of each run's p50 / p99 ({args.calls - WARMUP} calls)"
     )
     header = f"{'agent':8s} {'wait before the call':22s} {'p50 ms':>8s} {'p99 ms':>8s}"

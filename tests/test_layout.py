@@ -8,7 +8,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "f1exp"
 # their beams; the evaluation below the training that evaluates periodically; ros (deployment
 # and sim=ros) and the entry points on top.
 FLOORS = [
-    ["config", "cli", "run_record"],
+    ["config", "cli", "run_record", "machine"],
     ["tracks"],
     ["sensors"],
     ["sim"],
