@@ -11,6 +11,7 @@ each run recorded it when it started.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -23,18 +24,21 @@ def main(argv: list[str] | None = None) -> None:
     )
     ap.add_argument("paths", nargs="+", type=Path, help="sweep or run folders")
     ap.add_argument("--group", default=None, help="config group or key to group runs by")
-    ap.add_argument("--out", type=Path, default=None, help="folder (default: the one path given)")
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="folder (default: the one path given, or the folder the paths share)",
+    )
     ap.add_argument("--confidence", type=float, default=0.95, help="of the bootstrap interval")
     ap.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples")
     ap.add_argument("--seed", type=int, default=0, help="of the bootstrap resampling")
     args = ap.parse_args(argv)
-    import os
-
     from f1exp.sweep.report import Bootstrap, write_report
     from f1exp.sweep.runs import find_runs
 
-    out = args.out or (args.paths[0] if len(args.paths) == 1 else Path("report"))
     try:
+        out = args.out or default_out(args.paths)
         runs = find_runs(args.paths)
         if not runs:
             raise FileNotFoundError(f"no runs (run.json or TensorBoard events) under {args.paths}")
@@ -46,6 +50,20 @@ def main(argv: list[str] | None = None) -> None:
         fail("f1exp-report", one_line(err))
     print(paths["markdown"].read_text())
     print("wrote " + ", ".join(str(p) for p in paths.values()), file=sys.stderr)
+
+
+def default_out(paths: list[Path]) -> Path:
+    """Where the report goes without --out: the one folder given, else the deepest folder the
+    given ones share (a sweep's folder, runs/train), never a repository's root or "/", where a
+    report would land among the sources (and be committed with them)."""
+    if len(paths) == 1:
+        return paths[0]
+    shared = Path(os.path.commonpath([p.resolve() for p in paths]))
+    if shared == Path(shared.anchor) or (shared / ".git").exists():
+        raise ValueError(
+            f"the folders given share only {shared}: name the report's folder with --out DIR"
+        )
+    return shared
 
 
 if __name__ == "__main__":
