@@ -1,6 +1,7 @@
-"""Our DreamerV3 update against sheeprl's (the PyPI package, pinned below), side by side on CPU.
+"""Our DreamerV3 update against sheeprl's (the PyPI package, pinned below), side by side on CPU,
+each side in its fastest configurations.
 
-    uv run python experiments/bench_peers.py                    # XS and S, 2 threads
+    uv run python experiments/bench_peers.py                    # XS, XS= and S, 2 threads
     uv run python experiments/bench_peers.py --sizes XS --repeats 1 --updates 2 --threads 1
 
 Both sides do one full update (world model, then actor and critic in imagination) on a random
@@ -9,21 +10,27 @@ continuous action. sheeprl runs in its own environment, created once with uv und
 ~/.cache/f1exp/peers/ (sheeprl and the torch version of this environment, from PyPI), as a
 subprocess: experiments/peers/sheeprl_driver.py, which uses sheeprl's build_agent and train().
 
-Sizes: sheeprl's algo presets XS and S against our model presets of about as many parameters:
-the peers' small shape of bench_train.py's docstring on conf/model/cpu.yaml, and size12m. Ours
-runs at equal algorithmic work (agent.imag_last=0: imagination from every replayed state, as
-sheeprl and the reference do) in float32 eager and compiled (agent.compile, the RSSM loop bodies),
-bfloat16 compiled, bfloat16 with every MLP compiled too (agent.compile_mlps), the same with the
-world model's update in bfloat16 too (agent.compute_world_model, as the reference computes), and
-at our default (imag_last=32: only the last 32 of the 64 replayed states start an imagined
-trajectory; bfloat16, compiled with the MLPs, world model in float32). The first warm-up update
-of a compiled setting compiles (from inductor's on-disk cache when an earlier run compiled the
-same shapes); its seconds are the "compile s" column.
+Sizes: sheeprl's algo presets XS and S against our model presets of about as many parameters
+(the peers' small shape of bench_train.py's docstring on conf/model/cpu.yaml, and size12m), and
+`XS=`: sheeprl's XS against ours in the same shape (every MLP one layer of 256 units, 32 x 32
+latents, deter 256, one GRU block instead of 8), not only about as many parameters.
+
+sheeprl runs in float32 (`fabric.precision=32-true`) and bfloat16 mixed precision (`bf16-mixed`),
+each eager and with its own `algo.compile` (torch.compile of its losses); a setting that fails is
+named with its error and left out. Ours runs at equal algorithmic work (agent.imag_last=0:
+imagination from every replayed state, as sheeprl and the reference do) in float32 eager and
+compiled (agent.compile, the RSSM loop bodies), bfloat16 compiled, bfloat16 with every MLP
+compiled too (agent.compile_mlps), the same with the world model's update in bfloat16 too
+(agent.compute_world_model, as the reference computes), and at our default (imag_last=32: only
+the last 32 of the 64 replayed states start an imagined trajectory; agent.compute_dtype and
+compute_world_model as the default resolves them on this machine). Each of our rows is divided
+into sheeprl's fastest row of the same precision (the headline), and the float32 eager rows into
+each other. The first warm-up update of a compiled setting compiles (from inductor's on-disk
+cache when an earlier run compiled the same shapes); its seconds are the "compile s" column.
 
 Repeats are interleaved (ours, sheeprl, sheeprl, ours, ...), each with --warmup untimed updates
-and --updates timed ones; the table gives medians (and minima) over every timed update and the
-ratio of sheeprl's median to ours. torch.set_num_threads(--threads) is called on both sides
-before any other torch work.
+and --updates timed ones; the table gives medians (and minima) over every timed update.
+torch.set_num_threads(--threads) is called on both sides before any other torch work.
 """
 
 from __future__ import annotations
@@ -45,16 +52,28 @@ from f1exp.machine import load_average, machine_line
 REPO = Path(__file__).resolve().parents[1]
 DRIVER = Path(__file__).resolve().parent / "peers" / "sheeprl_driver.py"
 SHEEPRL = "0.8.4"
-# Our model presets per sheeprl size: (conf/model preset, overrides of it).
-# XS: the peers' small shape of bench_train.py's docstring.
+# Per size: our conf/model preset, its overrides, our agent / encoder overrides, and sheeprl's
+# algo preset with its overrides. XS: the peers' small shape of bench_train.py's docstring.
 PEERS_SMALL = "deter=256 hidden=256 classes=16 units=256 enc_units=256 dec_units=256".split()
-OURS = {"XS": ("cpu", PEERS_SMALL), "S": ("size12m", [])}
-# Our agent settings: (label, overrides of conf/agent/dreamer.yaml). Compiled ones compile at
-# their first warm-up update (compile_after=0); the table reports that update's seconds.
+# XS=: ours in sheeprl XS's shape: mlp_layers 1 everywhere (its encoder, decoder, heads, actor,
+# critic, prior), 32 x 32 latents, a 256-unit GRU (one block: sheeprl's GRU is not blocked)
+XS_SHAPE = "deter=256 hidden=256 stoch=32 classes=32 units=256 enc_units=256 dec_units=256 blocks=1"
+ONE_LAYER = "rssm.imglayers=1 decoder.layers=1 actor.layers=1 critic.layers=1".split()
+SIZES = {
+    "XS": ("cpu", PEERS_SMALL, [], [], "XS"),
+    "XS=": ("cpu", XS_SHAPE.split(), ONE_LAYER, ["layers=1"], "XS"),
+    "S": ("size12m", [], [], [], "S"),
+}
+# Our agent settings: (label, precision, overrides of conf/agent/dreamer.yaml); precision None:
+# as the default resolves it. Compiled ones compile at their first warm-up update
+# (compile_after=0); the table reports that update's seconds.
 EQUAL = ["imag_last=0"]  # equal algorithmic work: imagination from every replayed state
 BF16 = ["compute_dtype=bfloat16", "compile_after=0"]
 SETTINGS = [
-    ("ours f32, eager", [*EQUAL, "compute_dtype=float32", "compile=false", "compile_mlps=false"]),
+    (
+        "ours f32, eager",
+        [*EQUAL, "compute_dtype=float32", "compile=false", "compile_mlps=false"],
+    ),
     (
         "ours f32, compiled",
         [*EQUAL, "compute_dtype=float32", "compile_after=0", "compile_mlps=false"],
@@ -65,16 +84,24 @@ SETTINGS = [
         [*EQUAL, *BF16, "compile_mlps=true", "compute_world_model=false"],
     ),
     ("ours bf16 + world model", [*EQUAL, *BF16, "compile_mlps=true", "compute_world_model=true"]),
-    ("ours default", ["compile_after=0"]),  # imag_last=32, bfloat16, compiled
+    ("ours default", ["compile_after=0"]),  # imag_last=32, the default dtypes, compiled
 ]
+# sheeprl's settings: (label, fabric.precision, algo.compile.enabled)
+PEER_SETTINGS = [
+    ("sheeprl f32, eager", "32-true", False),
+    ("sheeprl f32, compiled", "32-true", True),
+    ("sheeprl bf16-mixed, eager", "bf16-mixed", False),
+    ("sheeprl bf16-mixed, compiled", "bf16-mixed", True),
+]
+PRECISION = {"32-true": "f32", "bf16-mixed": "bf16"}
 
 
 def parse_args() -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--sizes", nargs="*", default=list(OURS), choices=list(OURS))
+    p.add_argument("--sizes", nargs="*", default=list(SIZES), choices=list(SIZES))
     p.add_argument("--threads", type=int, default=2, help="torch threads, both sides")
     p.add_argument("--repeats", type=int, default=3, help="interleaved repeats per size")
-    p.add_argument("--updates", type=int, default=5, help="timed updates per repeat and side")
+    p.add_argument("--updates", type=int, default=3, help="timed updates per repeat and side")
     p.add_argument("--warmup", type=int, default=2, help="untimed updates before each repeat's")
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--length", type=int, default=64)
@@ -107,9 +134,11 @@ def sheeprl_python() -> Path:
 class Sheeprl:
     """The driver subprocess for one size: its description, then timings on request."""
 
-    def __init__(self, python: Path, size: str, args: argparse.Namespace):
+    def __init__(self, python: Path, size: str, setting: tuple, args: argparse.Namespace):
+        _, precision, compiled = setting
         self.log = tempfile.TemporaryFile("w+")  # its stderr, shown if it fails
         cmd = [str(python), str(DRIVER), "--size", size, "--threads", str(args.threads)]
+        cmd += ["--precision", precision, *(["--compile"] if compiled else [])]
         for flag in ("batch", "length", "beams"):
             cmd += [f"--{flag}", str(getattr(args, flag))]
         env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
@@ -137,6 +166,11 @@ class Sheeprl:
         self.proc.stdin.close()
         self.proc.wait()
         self.log.close()
+
+
+def precision_of(agent) -> str:
+    """What our agent computes its imagination in, as the table labels it."""
+    return "bf16" if "bfloat16" in str(agent.compute_dtype) else "f32"
 
 
 def main() -> None:
@@ -175,77 +209,116 @@ def main() -> None:
             seconds.append(time.perf_counter() - start)
         return seconds
 
-    results, peers, ours_params = {}, {}, {}  # (size, label) -> seconds; size -> info / counts
-    compile_seconds = {}  # (size, label) -> seconds of the update that compiled
+    # (size, label) -> seconds / parameter counts / precision / compile seconds; failures: label ->
+    # why a sheeprl setting did not run
+    results, counts, precision, compile_seconds, failures = {}, {}, {}, {}, {}
+    peer_info = {}
     for size in args.sizes:
-        preset, shape = OURS[size]
+        preset, shape, agent_sets, encoder_sets, peer_size = SIZES[size]
         model = OmegaConf.merge(group_option("model", preset), OmegaConf.from_dotlist(shape))
         agents = {}
         for label, sets in SETTINGS:
-            agent_sets = OmegaConf.from_dotlist(sets)
-            cfg = OmegaConf.merge(base, {"agent": agent_sets, "model": model})  # the whole root
+            parts = {
+                "agent": OmegaConf.from_dotlist([*agent_sets, *sets]),
+                "encoder": OmegaConf.from_dotlist(encoder_sets),
+                "model": model,
+            }
+            cfg = OmegaConf.merge(base, parts)  # the whole root
             torch.manual_seed(0)
             agents[label] = build_agent(cfg, obs_space, act_space, "cpu")
             results[size, label] = []
-        ours_params[size] = (preset, shape, agents[SETTINGS[0][0]].param_counts())
-        peer = Sheeprl(python, size, args)
-        peers[size] = peer.info
-        results[size, "sheeprl"] = []
+            counts[size, label] = agents[label].param_counts()
+            precision[size, label] = precision_of(agents[label])
+        peers = {}
+        for setting in PEER_SETTINGS:
+            label = setting[0]
+            try:
+                peers[label] = Sheeprl(python, peer_size, setting, args)
+            except RuntimeError as err:
+                failures[size, label] = str(err).strip().splitlines()[-1]
+                continue
+            peer_info[size] = peers[label].info
+            results[size, label] = []
+            counts[size, label] = peers[label].info["params"]
+            precision[size, label] = PRECISION[setting[1]]
         for r in range(args.repeats):
             order = ["ours", "sheeprl"] if r % 2 == 0 else ["sheeprl", "ours"]
             for side in order:
-                if side == "sheeprl":
-                    results[size, "sheeprl"] += peer.time(args.warmup, args.updates)
-                    continue
-                for label, agent in agents.items():
+                for label, peer in list(peers.items() if side == "sheeprl" else []):
+                    try:
+                        results[size, label] += peer.time(args.warmup, args.updates)
+                    except RuntimeError as err:  # e.g. its compiled update failed
+                        failures[size, label] = str(err).strip().splitlines()[-1]
+                        del peers[label], results[size, label]
+                for label, agent in agents.items() if side == "ours" else []:
                     results[size, label] += time_ours(agent)
             print(f"{size}: repeat {r + 1}/{args.repeats} done", file=sys.stderr)
-        peer.close()
+        for peer in peers.values():
+            peer.close()
         for label, agent in agents.items():
             compile_seconds[size, label] = agent.compile_seconds
         del agents
 
-    info = next(iter(peers.values()))
     print(
         f"{machine_line(load_before)}; "
         f"{args.threads} threads each side, batch {B} x {T}, {args.repeats} interleaved repeats x "
         f"({args.warmup} warm-up + {args.updates} timed updates)"
     )
+    info = next(iter(peer_info.values()), {})
+    overrides = " ".join(o for o in info.get("overrides", []) if not o.startswith(("algo=", "fab")))
     print(
         f"ours: torch {torch.__version__}, conf agent=dreamer encoder=mlp (keys lidar, speed), "
-        f"agent.compile {base.agent.compile} (default; per setting below); "
-        f"sheeprl {info['sheeprl']}: torch {info['torch']}, fabric precision {info['precision']}, "
-        f"compile {info['compile']}, "
-        f"config.yaml + {' '.join(o for o in info['overrides'] if not o.startswith('algo='))} "
-        "+ algo=dreamer_v3_<size>; each update = target-critic EMA (sheeprl's main loop, done in "
-        "the driver) + train()"
+        f"agent.compute_dtype {base.agent.compute_dtype} and compute_world_model "
+        f"{base.agent.compute_world_model} by default (each row sets its own but 'ours default'); "
+        f"sheeprl {info.get('sheeprl')}: torch {info.get('torch')}, config.yaml + {overrides} + "
+        "algo=dreamer_v3_<size> fabric.precision=<row> algo.compile.enabled=<row>; each update = "
+        "target-critic EMA (sheeprl's main loop, done in the driver) + train()"
     )
     head = (
-        f"{'size':4s} {'side':27s} {'WM':>10s} {'actor':>9s} {'critic':>9s} {'total':>10s} "
-        f"{'s/update':>9s} {'min':>7s} {'n':>3s} {'sheeprl/ours':>12s} {'compile s':>9s}"
+        f"{'size':4s} {'side':29s} {'prec':4s} {'WM':>10s} {'actor':>9s} {'critic':>9s} "
+        f"{'total':>10s} {'s/update':>9s} {'min':>7s} {'n':>3s} {'x peer best':>11s} "
+        f"{'compile s':>9s}"
     )
     print(head)
     print("-" * len(head))
     for size in args.sizes:
-        preset, shape, ours_counts = ours_params[size]
-        peer_counts = peers[size]["params"]
-        peer_med = float(np.median(results[size, "sheeprl"]))
-        rows = [(label, ours_counts) for label, _ in SETTINGS] + [("sheeprl", peer_counts)]
-        for label, c in rows:
-            s = results[size, label]
-            med = float(np.median(s))
-            ratio = "" if label == "sheeprl" else f"{peer_med / med:.2f}"
+        medians = {label: float(np.median(s)) for (z, label), s in results.items() if z == size}
+        best = {}  # precision -> sheeprl's fastest row of it
+        for label, med in medians.items():
+            prec = precision[size, label]
+            if label.startswith("sheeprl") and med < medians.get(best.get(prec), np.inf):
+                best[prec] = label
+        labels = [label for label, _ in SETTINGS] + [s[0] for s in PEER_SETTINGS]
+        for label in (x for x in labels if x in medians):
+            c, s, prec = counts[size, label], results[size, label], precision[size, label]
+            ratio = ""
+            if not label.startswith("sheeprl") and prec in best:
+                ratio = f"{medians[best[prec]] / medians[label]:.2f}"
             compiled = compile_seconds.get((size, label))
             print(
-                f"{size:4s} {label:27s} {c['world_model']:>10,} {c['actor']:>9,} "
-                f"{c['critic']:>9,} {sum(c.values()):>10,} {med:>9.3f} {min(s):>7.3f} "
-                f"{len(s):>3d} {ratio:>12s} {f'{compiled:.1f}' if compiled else '':>9s}"
+                f"{size:4s} {label:29s} {prec:4s} {c['world_model']:>10,} {c['actor']:>9,} "
+                f"{c['critic']:>9,} {sum(c.values()):>10,} {medians[label]:>9.3f} {min(s):>7.3f} "
+                f"{len(s):>3d} {ratio:>11s} {f'{compiled:.1f}' if compiled else '':>9s}"
             )
-        print(f"     ours: model={' '.join([preset, *shape])}; sheeprl: algo=dreamer_v3_{size}")
+        preset, shape, agent_sets, encoder_sets, peer_size = SIZES[size]
+        ours = " ".join(
+            [f"model={preset}", *shape, *agent_sets, *(f"encoder.{e}" for e in encoder_sets)]
+        )
+        print(f"     ours: {ours}; sheeprl: algo=dreamer_v3_{peer_size}")
+        for prec, label in best.items():
+            print(f"     sheeprl's fastest {prec}: {label}, {medians[label]:.3f} s")
+        eager = ("ours f32, eager", "sheeprl f32, eager")
+        if all(e in medians for e in eager):
+            ratio = medians[eager[1]] / medians[eager[0]]
+            print(f"     float32 eager against float32 eager: {ratio:.2f}x")
+        for (z, label), why in failures.items():
+            if z == size:
+                print(f"     {label} did not run: {why}")
     print(
-        "s/update: wall-clock median over every timed update, min: fastest; parameters: the "
-        "trained ones (the target / slow critic not counted); ours default: imag_last=32, "
-        "imagination from the last 32 of the 64 replayed states (half the actor-critic work)"
+        "s/update: wall-clock median over every timed update, min: fastest; x peer best: "
+        "sheeprl's fastest median of the same precision over ours; parameters: the trained ones "
+        "(the target / slow critic not counted); ours default: imag_last=32, imagination from "
+        "the last 32 of the 64 replayed states (half the actor-critic work)"
     )
 
 

@@ -1,40 +1,76 @@
 """Simulation backends without the env: control steps/s with a scan every step, LiDAR scan time,
-physics step time, and the cost of each wall representation for rays.
+physics step time, and the cost of each wall representation for rays; with `--env`, the full env
+against f1tenth_gym, run side by side.
 
     uv run python experiments/bench_sim.py [--backends mujoco single_track] [--steps 2000]
         [--tracks oval spielberg] [--ray-geoms mesh box]
-        [--env [--workers 1 2] [--repeats 5] [--control-dt 0.04]]
+        [--env [--workers 1 2] [--repeats 5] [--control-dt 0.04] [--peer f1tenth_gym|none]
+               [--f1tenth-gym-source git+https://github.com/f1tenth/f1tenth_gym@main]]
 
 Backends come from conf/sim/<name>.yaml, the car from conf/vehicle/f1tenth.yaml, the LiDAR
 from conf/env/default.yaml (1080 beams, noise off: the backends return exact ranges). Each run
 drives a pure-pursuit controller along the centerline (computed outside the timed calls) and
 counts reset + step + scan per control step; a crash resets at the start, inside the timing.
-Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--env` also
-times f1exp.make_env's full RaceEnv (noise off) driven by the same pure pursuit on Spielberg (the
-oval without it, or with `--env-track oval`); with `--workers` N > 1, N such envs step together
-in N worker processes (f1exp.envs.vector, as trainer.workers=process), timed per wall second for
-all envs together. The env runs are repeated `--repeats` times, the backends interleaved, and
-the table gives medians, each backend's ratio to the first one named, and to f1tenth_gym at the
-same control rate: on Spielberg at 25 Hz its measured 1,195 control steps/s (main 4fdb9c7, its
-own Spielberg map, pure pursuit at 4 m/s, this machine); otherwise REFERENCE.md's 3,500 physics
-steps/s with a scan at every physics step, so at a control period T it makes T / 0.01 steps,
-and scans, per control step. `--control-dt` sets sim.control_dt for every backend. A backend
-`mujoco:mujoco` is sim=mujoco with sim.lidar_caster=mujoco (mj_multiRay). Rates are given per
-CPU second of this process (steps/s per core: what one core delivers, unaffected by other
-processes waiting for the same cores) and per wall-clock second; the load average is printed.
+Spielberg comes from <repo>/../shared/tracks (skipped with a note when absent). `--control-dt`
+sets sim.control_dt for every backend. A backend `mujoco:mujoco` is sim=mujoco with
+sim.lidar_caster=mujoco (mj_multiRay). Rates are given per CPU second of the process that steps
+(steps/s per core: what one core delivers, unaffected by other processes waiting for the same
+cores) and per wall-clock second; the machine line at the end gives the load average before and
+after the runs.
+
+`--env` times f1exp.make_env's full RaceEnv (noise off) driven by the same pure pursuit on
+Spielberg (the oval without it, or with `--env-track oval`); one control step is one env.step:
+the backend's physics for control_dt and one 1080-beam scan. With `--workers` N > 1, N such envs
+step together in N worker processes (f1exp.envs.vector, as trainer.workers=process), timed per
+wall second for all envs together (random actions). Beside them runs f1tenth_gym (`--peer`, on
+by default), interleaved: each of the `--repeats` rounds runs every backend, then f1tenth_gym,
+for `--steps` control steps each; the table gives medians and the ratios to the first backend and
+to f1tenth_gym from this run. f1tenth_gym (f110_gym's F110Env through gym.make, one car, RK4 at
+0.01 s, 1080 beams over 4.7 rad, its defaults) steps its physics at 0.01 s and scans at every
+physics step, so one control step there is control_dt / 0.01 env.step calls (4 RK4 steps and 4
+scans at 25 Hz), each with its iTTC crash check. It drives on a map rasterised in the run from
+the same track's walls at 0.05 m/px (experiments/peers/f1tenth_map.py: the road free, the rest
+occupied), under the same pure pursuit (the centerline shipped to the driver every 0.02 m), the
+same speed target, from the centerline's start (its pose is the centre of gravity, ours
+base_link), in its own process (experiments/peers/f1tenth_gym_driver.py); the output gives the
+median difference between its scan and our exact one at the start pose (its scan reads up to a
+pixel long).
+
+f1tenth_gym is not on PyPI. On first use it is installed into its own environment,
+~/.cache/f1exp/peers/f1tenth_gym (a `uv venv` with this Python's version; a stamp file names
+what was installed, and a change of commit or versions reinstalls): the Python files and setup.py
+of `--f1tenth-gym-source` at its ref (a `git+URL@ref`, or a local git directory or checkout as
+PATH[@ref]; ref a branch or tag, default main; `git archive` of them, so a mirror without the
+map images serves) with `--no-deps`, then gym 0.26.2 and this environment's numpy, numba,
+llvmlite, scipy, pillow and pyyaml. Why: its setup.py pins gym==0.19.0 and numpy<=1.22, which do
+not install on Python 3.11 (gym 0.19's setup.py does not build with current setuptools, numpy
+1.22 has no 3.11 wheels); gym 0.26.2, the last gym, still passes its 4-value step through when
+the env checker is off (the checker asserts spaces F110Env lacks), and our own numpy and numba
+make both sides compile with the same numba and LLVM. pyglet and PyOpenGL (its renderer) are
+not installed: the driver stands in for pyglet, as nothing renders. When the source cannot be
+reached or the install fails, the reason is printed and the table has no f1tenth_gym columns.
 Not a test.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.metadata
+import json
 import math
+import os
 import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
 import time
+from pathlib import Path
 
 import mujoco
 import numpy as np
 from hydra.utils import instantiate
+from peers.f1tenth_map import occupancy, write_map  # experiments/peers/f1tenth_map.py
 
 from f1exp.config import REPO_ROOT, group_option
 from f1exp.envs.factory import build_lidar
@@ -48,14 +84,13 @@ SPIELBERG = (
 )
 SCAN_REPEATS = 7  # timing runs per scan measurement (median reported)
 SCAN_POSES = 40  # poses along the centerline per run
-# f1tenth_gym, one car, 1080 beams, on the 2-core machine (shared REFERENCE.md): physics steps/s,
-# each with a scan, at its RK4 timestep (s)
-F1TENTH_GYM_STEPS_PER_S = 3500.0
-F1TENTH_GYM_DT = 0.01
-# f1tenth_gym main 4fdb9c7 side by side on this machine (issue 15): its Spielberg map, one car,
-# 1080 beams, RK4, 25 Hz control (4 physics steps with a scan each), pure pursuit at 4 m/s,
-# median of 15 ten-second runs: control steps/s
-F1TENTH_GYM_SPIELBERG_25HZ = 1195.0
+F1TENTH_GYM_SOURCE = "git+https://github.com/f1tenth/f1tenth_gym@main"
+# Installed beside f1tenth_gym (--no-deps): the last gym, and our own builds of what it imports
+F1TENTH_GYM_GYM = "0.26.2"
+F1TENTH_GYM_SHARED = ("numpy", "numba", "llvmlite", "scipy", "pillow", "pyyaml")
+F1TENTH_GYM_DRIVER = Path(__file__).resolve().parent / "peers" / "f1tenth_gym_driver.py"
+MAP_RESOLUTION = 0.05  # m per pixel, the f1tenth maps' usual resolution
+CENTERLINE_DS = 0.02  # m between the centerline samples the peer's pure pursuit follows
 
 
 class Clock:
@@ -246,6 +281,14 @@ def main() -> None:
     parser.add_argument(
         "--control-dt", type=float, default=None, help="--env: sim.control_dt (s), all backends"
     )
+    parser.add_argument(
+        "--peer", choices=["f1tenth_gym", "none"], default="f1tenth_gym", help="--env: run beside"
+    )
+    parser.add_argument(
+        "--f1tenth-gym-source",
+        default=F1TENTH_GYM_SOURCE,
+        help="git+URL@ref, or a local git directory or checkout PATH[@ref] (ref: branch or tag)",
+    )
     args = parser.parse_args()
     if args.env_track == "spielberg" and not SPIELBERG.is_file():
         print(f"note: --env runs on the oval: {SPIELBERG} is absent (GPL data, not in the repo)")
@@ -255,7 +298,6 @@ def main() -> None:
     env_cfg.lidar.noise_std = 0.0
     lidar = build_lidar(env_cfg)
     vehicle = instantiate(group_option("vehicle", "f1tenth"))
-    print(machine(load_before))
     print(f"LiDAR: {lidar.beams} beams, fov {lidar.fov} rad, max range {lidar.max_range} m")
     print("steps/s: control steps (step + scan) per CPU second / per wall second; scan and")
     print("physics step: CPU time\n")
@@ -277,43 +319,219 @@ def main() -> None:
             for geoms, ngeom, near, ms, build in bench_rays(track, lidar, args):
                 print(f"{tname:10} {geoms:9} {ngeom:6d} {str(near):>6} {ms:8.3f} {build:8.2f}")
     if args.env:
-        print_env_table(args)
+        print_env_table(args, vehicle, lidar)
+    print(machine(load_before))  # after the runs: the load average before and after them
 
 
-def print_env_table(args) -> None:
+def git(*cmd: str) -> str:
+    env = dict(os.environ, GIT_TERMINAL_PROMPT="0")  # fail, not prompt, on a missing repository
+    out = subprocess.run(["git", *cmd], capture_output=True, text=True, env=env, timeout=600)
+    if out.returncode:
+        raise RuntimeError(f"git {' '.join(cmd)}: {out.stderr.strip()}")
+    return out.stdout
+
+
+def split_source(source: str) -> tuple[str, str]:
+    """(repository, ref) of `git+URL@ref` or `PATH@ref`; the ref defaults to main."""
+    source = source.removeprefix("git+")
+    repo, at, ref = source.rpartition("@")
+    if not at or "/" in ref or ":" in ref:  # no ref, or the @ of the URL itself (git@host:...)
+        return source, "main"
+    return repo, ref
+
+
+def f1tenth_gym_python(source: str) -> tuple[Path, dict]:
+    """The interpreter of the f1tenth_gym environment, created (once per commit) from `source`,
+    and what it holds: f1tenth_gym's commit and the versions pinned beside it."""
+    repo, ref = split_source(source)
+    local = Path(repo).expanduser().exists()
+    if local:
+        commit = git("-C", repo, "rev-parse", "--verify", f"{ref}^{{commit}}").strip()
+    else:
+        found = git("ls-remote", repo, ref).split()
+        if not found:
+            raise RuntimeError(f"{repo} has no branch or tag {ref!r}")
+        commit = found[0]
+    want = {
+        "f1tenth_gym": commit,
+        "gym": F1TENTH_GYM_GYM,
+        **{name: importlib.metadata.version(name) for name in F1TENTH_GYM_SHARED},
+        "python": f"{sys.version_info.major}.{sys.version_info.minor}",
+    }
+    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    root = cache / "f1exp" / "peers" / "f1tenth_gym"
+    stamp, python = root / "f1exp-installed.json", root / "bin" / "python"
+    if stamp.exists() and json.loads(stamp.read_text()) == want:
+        return python, want
+    print(f"installing f1tenth_gym {commit[:7]} from {repo} into {root} ...", file=sys.stderr)
+    start = time.perf_counter()
+    venv = ["uv", "venv", "--clear", "-q", "--python", want["python"], str(root)]
+    subprocess.run(venv, check=True)
+    pip = ["uv", "pip", "install", "-q", "--python", str(python)]
+    with tempfile.TemporaryDirectory() as tmp:
+        gitdir = repo
+        if not local:  # a shallow bare clone of the ref to archive from
+            gitdir = f"{tmp}/repo.git"
+            git("clone", "-q", "--bare", "--depth", "1", "--branch", ref, repo, gitdir)
+            commit = want["f1tenth_gym"] = git("-C", gitdir, "rev-parse", "HEAD").strip()
+        # setup.py and the package's Python files, all it installs (it declares no package data)
+        git("-C", gitdir, "archive", "-o", f"{tmp}/src.tar", commit, "setup.py", "gym/*.py")
+        with tarfile.open(f"{tmp}/src.tar") as tar:
+            tar.extractall(f"{tmp}/src", filter="data")
+        subprocess.run([*pip, "--no-deps", f"{tmp}/src"], check=True)
+    pins = [f"{name}=={want[name]}" for name in ("gym", *F1TENTH_GYM_SHARED)]
+    subprocess.run([*pip, *pins], check=True)
+    stamp.write_text(json.dumps(want))
+    print(f"installed in {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    return python, want
+
+
+class F1tenthGym:
+    """The driver subprocess on one map: its description, then scans and timed runs on request."""
+
+    def __init__(self, python: Path, installed: dict, folder: Path, control_dt, args, wheelbase):
+        self.installed = installed  # f1tenth_gym's commit and the versions beside it
+        self.log = tempfile.TemporaryFile("w+")  # its stderr, shown if it fails
+        cmd = [str(python), str(F1TENTH_GYM_DRIVER), "--map", str(folder / "track")]
+        cmd += ["--centerline", str(folder / "centerline.npz"), "--control-dt", str(control_dt)]
+        cmd += ["--speed", str(args.speed), "--lookahead", str(args.lookahead)]
+        cmd += ["--wheelbase", str(wheelbase)]
+        env = dict(os.environ)
+        env.pop("VIRTUAL_ENV", None)
+        self.proc = subprocess.Popen(
+            cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, text=True, env=env
+        )
+        self.info = self._read()
+
+    def _read(self) -> dict:
+        line = self.proc.stdout.readline()
+        if not line:
+            self.proc.wait()
+            self.log.seek(0)
+            tail = self.log.read()[-3000:]
+            raise RuntimeError(f"f1tenth_gym driver exited ({self.proc.returncode}):\n{tail}")
+        return json.loads(line)
+
+    def ask(self, request: dict) -> dict:
+        self.proc.stdin.write(json.dumps(request) + "\n")
+        self.proc.stdin.flush()
+        return self._read()
+
+    def close(self) -> None:
+        self.proc.stdin.close()
+        self.proc.wait()
+        self.log.close()
+
+
+def start_peer(args, track, vehicle, control_dt: float, folder: Path):
+    """The f1tenth_gym driver on `track`'s walls, or None with the reason printed."""
+    substeps = control_dt / 0.01
+    if not math.isclose(substeps, round(substeps)):
+        print(f"f1tenth_gym: not run: control_dt {control_dt} s is no multiple of its 0.01 s")
+        return None
+    try:
+        python, installed = f1tenth_gym_python(args.f1tenth_gym_source)
+    except (OSError, RuntimeError, subprocess.SubprocessError) as e:
+        print(f"f1tenth_gym: not run, no install from {args.f1tenth_gym_source}: {e}")
+        return None
+    # Its map: our walls rasterised; its pure pursuit: our centerline, sampled
+    image, origin = occupancy([track.left_wall, track.right_wall], MAP_RESOLUTION)
+    write_map(folder / "track", image, origin, MAP_RESOLUTION)
+    n = math.ceil(track.length / CENTERLINE_DS)
+    s = np.linspace(0.0, track.length, n, endpoint=False)
+    line = {"xy": track.pose_at(s)[:, :2], "ds": track.length / n, "start": track.pose_at(0.0)}
+    np.savez(folder / "centerline.npz", **line)
+    try:
+        return F1tenthGym(python, installed, folder, control_dt, args, float(vehicle.wheelbase))
+    except (OSError, RuntimeError) as e:
+        print(f"f1tenth_gym: not run: {e}")
+        return None
+
+
+def scan_check(peer: F1tenthGym, track, vehicle, lidar: LidarSensor) -> str:
+    """f1tenth_gym's scan at the start pose against our exact one (sim=single_track's caster)."""
+    backend = instantiate(group_option("sim", "single_track"))
+    sim = backend(track=track, vehicle=vehicle, lidar=lidar)
+    pose = track.pose_at(0.0)
+    sim.reset(pose)
+    ours = np.asarray(sim.scan())
+    sim.close()
+    sensor = pose + lidar.offset * np.array([math.cos(pose[2]), math.sin(pose[2]), 0.0])
+    diff = np.array(peer.ask({"scan": sensor.tolist()})["ranges"]) - ours
+    size = np.abs(diff)
+    w, h = peer.info["map px"]
+    return (
+        f"map check ({w} x {h} px at {MAP_RESOLUTION} m/px): f1tenth_gym's scan at the start pose"
+        f" - ours, over {len(diff)} beams: median {np.median(diff):+.3f} m, median |diff| "
+        f"{np.median(size):.3f} m, 95th percentile |diff| {np.percentile(size, 95):.3f} m"
+    )
+
+
+def print_env_table(args, vehicle, lidar: LidarSensor) -> None:
     """Medians over --repeats interleaved runs; ratios to the first backend and f1tenth_gym."""
     from f1exp.config import compose
 
-    runs = {(b, w): [] for w in args.workers for b in args.backends}
-    for _ in range(args.repeats):
-        for b, w in runs:
-            runs[(b, w)].append(bench_env(b, args, w))
     control_dt = float(compose(env_overrides(args.backends[0], args)).sim.control_dt)
-    if args.env_track == "spielberg" and math.isclose(control_dt, 0.04):
-        gym_rate, source = F1TENTH_GYM_SPIELBERG_25HZ, "its Spielberg map, measured side by side"
-    else:  # the physics-step figure of REFERENCE.md: control_dt / dt steps, each with a scan
-        gym_rate = F1TENTH_GYM_STEPS_PER_S * F1TENTH_GYM_DT / control_dt
-        source = "REFERENCE.md's physics-step rate"
+    substeps = round(control_dt / 0.01)
     print(
-        f"\nenv ({args.env_track}, pure pursuit at {args.speed} m/s), control_dt {control_dt} s; "
-        f"median of {args.repeats} runs; f1tenth_gym at this control rate: {gym_rate:.0f} "
-        f"control steps/s ({source})"
+        f"\nenv ({args.env_track}, pure pursuit at {args.speed} m/s, lookahead {args.lookahead} "
+        f"m), control_dt {control_dt} s; medians of {args.repeats} interleaved runs of "
+        f"{args.steps} control steps.\nOne control step: make_env = one env.step (the backend's "
+        f"physics for {control_dt} s, one {lidar.beams}-beam scan)"
     )
-    head = ("backend", "workers", "cpu st/s", "wall st/s", "wall min-max", "x first", "x f1t_gym")
-    print("{:32} {:>7} {:>9} {:>9} {:>13} {:>8} {:>9}".format(*head))
+    if args.peer == "f1tenth_gym":
+        print(
+            f"f1tenth_gym = {substeps} env.step calls ({substeps} RK4 steps of 0.01 s, each with "
+            f"a {lidar.beams}-beam scan)"
+        )
+    runs = {(b, w): [] for w in args.workers for b in args.backends}
+    gym_runs, peer = [], None
+    with tempfile.TemporaryDirectory() as folder:
+        if args.peer == "f1tenth_gym":
+            track = tracks([args.env_track])[args.env_track]
+            peer = start_peer(args, track, vehicle, control_dt, Path(folder))
+        if peer:
+            print(scan_check(peer, track, vehicle, lidar))
+        for _ in range(args.repeats):
+            for b, w in runs:
+                runs[(b, w)].append(bench_env(b, args, w))
+            if peer:
+                r = peer.ask({"steps": args.steps})
+                gym_runs.append((args.steps / r["cpu"], args.steps / r["wall"], r["resets"]))
+        if peer:
+            peer.close()
+    gym_cpu = statistics.median(c for c, _, _ in gym_runs) if gym_runs else None
+    gym_wall = statistics.median(w for _, w, _ in gym_runs) if gym_runs else None
+    head = ["backend", "workers", "cpu st/s", "wall st/s", "wall min-max", "x first"]
+    form = "{:32} {:>7} {:>9} {:>9} {:>13} {:>8}" + (" {:>9} {:>10}" if gym_runs else "")
+    print(form.format(*head, *(["x f1t cpu", "x f1t wall"] if gym_runs else [])))
+
+    def row(name: str, workers: int, cpu: list, wall: list, base: float) -> None:
+        med, cpu_med = statistics.median(wall), statistics.median(cpu) if cpu else None
+        cells = [name, workers, f"{cpu_med:.0f}" if cpu else "-", f"{med:.0f}"]  # workers: no CPU
+        cells += [f"{min(wall):.0f}-{max(wall):.0f}", f"{med / base:.2f}"]
+        if gym_runs:
+            cells += [f"{cpu_med / gym_cpu:.2f}" if cpu else "-", f"{med / gym_wall:.2f}"]
+        print(form.format(*cells))
+
+    first = None
     for workers in args.workers:
         base = None
         for b in args.backends:
             cpu = [c for c, _ in runs[(b, workers)] if c is not None]
             wall = [w for _, w in runs[(b, workers)]]
-            med = statistics.median(wall)
-            base = base or med
-            cpu_text = f"{statistics.median(cpu):.0f}" if cpu else "-"  # workers: not our CPU
-            spread = f"{min(wall):.0f}-{max(wall):.0f}"
-            print(
-                f"{'make_env sim=' + b:32} {workers:7d} {cpu_text:>9} {med:9.0f} {spread:>13} "
-                f"{med / base:8.2f} {med / gym_rate:9.2f}"
-            )
+            base = base or statistics.median(wall)
+            first = first or base
+            row("make_env sim=" + b, workers, cpu, wall, base)
+    if gym_runs:
+        cpu, wall, resets = zip(*gym_runs, strict=True)
+        row(f"f1tenth_gym {peer.installed['f1tenth_gym'][:7]}", 1, cpu, wall, first)
+        info = peer.info
+        print(
+            f"f1tenth_gym {peer.installed['f1tenth_gym']} (from {args.f1tenth_gym_source}), gym "
+            f"{info['gym']}, numpy {info['numpy']}, numba {info['numba']}, python "
+            f"{info['python']}; resets in its runs: {list(resets)}"
+        )
 
 
 if __name__ == "__main__":

@@ -9,6 +9,13 @@ does in its main loop (outside train()), then sheeprl's train(): one world-model
 actor-critic update. Nothing but those JSON lines goes to stdout.
 
     python sheeprl_driver.py --size XS --threads 2 < requests.jsonl
+    python sheeprl_driver.py --size XS --precision bf16-mixed --compile < requests.jsonl
+
+`--precision` is Lightning Fabric's (`32-true`, `bf16-mixed`: the modules' forward under
+bfloat16 autocast, float32 weights); `--compile` is sheeprl's own `algo.compile.enabled` (its
+world-model, imagination, actor and critic losses through torch.compile, in torch.compile's
+default mode: `reduce-overhead` is CUDA graphs, which a CPU does not have). `--set KEY=VALUE`
+passes more overrides of sheeprl's config (bench_peers.py matches model shapes with them).
 """
 
 from __future__ import annotations
@@ -33,6 +40,9 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--length", type=int, default=64)
     p.add_argument("--beams", type=int, default=108)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--precision", default="32-true", help="fabric.precision: 32-true | bf16-mixed")
+    p.add_argument("--compile", action="store_true", help="algo.compile.enabled (default mode)")
+    p.add_argument("--set", nargs="*", default=[], help="more overrides of sheeprl's config")
     return p.parse_args()
 
 
@@ -53,6 +63,10 @@ def overrides(args: argparse.Namespace) -> list[str]:
         "metric.log_level=0",
         f"num_threads={args.threads}",
         f"seed={args.seed}",
+        f"fabric.precision={args.precision}",
+        f"algo.compile.enabled={args.compile}",
+        "algo.compile.mode=null",
+        *args.set,
     ]
 
 
