@@ -37,14 +37,12 @@ from __future__ import annotations
 
 import argparse
 import importlib.metadata
-import json
-import os
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
+from peers.client import Driver, peer_python  # experiments/peers/client.py
 from synthetic import random_batch  # experiments/synthetic.py
 
 from f1exp.machine import load_average, machine_line
@@ -116,56 +114,26 @@ def sheeprl_python() -> Path:
         "torch": importlib.metadata.version("torch"),  # the one uv.lock pins (uv sync --locked)
         "python": f"{sys.version_info.major}.{sys.version_info.minor}",
     }
-    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
-    root = cache / "f1exp" / "peers" / f"sheeprl-{SHEEPRL}"
-    stamp = root / "f1exp-installed.json"
-    python = root / "bin" / "python"
-    if stamp.exists() and json.loads(stamp.read_text()) == want:
-        return python
-    print(f"creating the sheeprl environment in {root} ...", file=sys.stderr)
-    venv = ["uv", "venv", "--clear", "-q", "--python", want["python"], str(root)]
-    subprocess.run(venv, check=True)
-    packages = [f"sheeprl=={want['sheeprl']}", f"torch=={want['torch']}"]
-    subprocess.run(["uv", "pip", "install", "-q", "--python", str(python), *packages], check=True)
-    stamp.write_text(json.dumps(want))
-    return python
+
+    def install(pip: list[str]) -> None:
+        subprocess.run([*pip, f"sheeprl=={want['sheeprl']}", f"torch=={want['torch']}"], check=True)
+
+    return peer_python(f"sheeprl-{SHEEPRL}", want, install)
 
 
-class Sheeprl:
-    """The driver subprocess for one size: its description, then timings on request."""
+class Sheeprl(Driver):
+    """The driver subprocess for one size and setting: its description, then timings."""
 
     def __init__(self, python: Path, size: str, setting: tuple, args: argparse.Namespace):
         _, precision, compiled = setting
-        self.log = tempfile.TemporaryFile("w+")  # its stderr, shown if it fails
-        cmd = [str(python), str(DRIVER), "--size", size, "--threads", str(args.threads)]
-        cmd += ["--precision", precision, *(["--compile"] if compiled else [])]
+        argv = ["--size", size, "--threads", str(args.threads), "--precision", precision]
+        argv += ["--compile"] if compiled else []
         for flag in ("batch", "length", "beams"):
-            cmd += [f"--{flag}", str(getattr(args, flag))]
-        env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
-        env.pop("VIRTUAL_ENV", None)
-        self.proc = subprocess.Popen(
-            cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, text=True, env=env
-        )
-        self.info = self._read()
-
-    def _read(self) -> dict:
-        line = self.proc.stdout.readline()
-        if not line:
-            self.proc.wait()
-            self.log.seek(0)
-            tail = self.log.read()[-3000:]
-            raise RuntimeError(f"sheeprl driver exited ({self.proc.returncode}):\n{tail}")
-        return json.loads(line)
+            argv += [f"--{flag}", str(getattr(args, flag))]
+        super().__init__(python, DRIVER, argv, env={"OMP_NUM_THREADS": str(args.threads)})
 
     def time(self, warmup: int, updates: int) -> list[float]:
-        self.proc.stdin.write(json.dumps({"warmup": warmup, "updates": updates}) + "\n")
-        self.proc.stdin.flush()
-        return self._read()["seconds"]
-
-    def close(self) -> None:
-        self.proc.stdin.close()
-        self.proc.wait()
-        self.log.close()
+        return self.ask({"warmup": warmup, "updates": updates})["seconds"]
 
 
 def precision_of(agent) -> str:

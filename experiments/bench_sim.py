@@ -37,16 +37,10 @@ median difference between its scan and our exact one at the start pose (its scan
 pixel long).
 
 f1tenth_gym is not on PyPI. On first use it is installed into its own environment,
-~/.cache/f1exp/peers/f1tenth_gym (a `uv venv` with this Python's version; a stamp file names
-what was installed, and a change of commit or versions reinstalls): the Python files and setup.py
-of `--f1tenth-gym-source` at its ref (a `git+URL@ref`, or a local git directory or checkout as
-PATH[@ref]; ref a branch or tag, default main; `git archive` of them, so a mirror without the
-map images serves) with `--no-deps`, then gym 0.26.2 and this environment's numpy, numba,
-llvmlite, scipy, pillow and pyyaml. Why: its setup.py pins gym==0.19.0 and numpy<=1.22, which do
-not install on Python 3.11 (gym 0.19's setup.py does not build with current setuptools, numpy
-1.22 has no 3.11 wheels); gym 0.26.2, the last gym, still passes its 4-value step through when
-the env checker is off (the checker asserts spaces F110Env lacks), and our own numpy and numba
-make both sides compile with the same numba and LLVM. pyglet and PyOpenGL (its renderer) are
+~/.cache/f1exp/peers/f1tenth_gym, from `--f1tenth-gym-source` at its ref (a `git+URL@ref`, or a
+local git directory or checkout as PATH[@ref]; ref a branch or tag, default main): what is
+installed beside it and why is in experiments/peers/f1tenth_gym.py; a stamp file names what was
+installed, and a change of commit or versions reinstalls. pyglet and PyOpenGL (its renderer) are
 not installed: the driver stands in for pyglet, as nothing renders. When the source cannot be
 reached or the install fails, the reason is printed and the table has no f1tenth_gym columns.
 Not a test.
@@ -55,14 +49,9 @@ Not a test.
 from __future__ import annotations
 
 import argparse
-import importlib.metadata
-import json
 import math
-import os
 import statistics
 import subprocess
-import sys
-import tarfile
 import tempfile
 import time
 from pathlib import Path
@@ -70,7 +59,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 from hydra.utils import instantiate
-from peers.f1tenth_map import occupancy, write_map  # experiments/peers/f1tenth_map.py
+from peers.f1tenth_gym import SOURCE, F1tenthGym, f1tenth_gym_python  # experiments/peers/
+from peers.f1tenth_map import occupancy, write_map
 
 from f1exp.config import REPO_ROOT, group_option
 from f1exp.envs.factory import build_lidar
@@ -84,11 +74,6 @@ SPIELBERG = (
 )
 SCAN_REPEATS = 7  # timing runs per scan measurement (median reported)
 SCAN_POSES = 40  # poses along the centerline per run
-F1TENTH_GYM_SOURCE = "git+https://github.com/f1tenth/f1tenth_gym@main"
-# Installed beside f1tenth_gym (--no-deps): the last gym, and our own builds of what it imports
-F1TENTH_GYM_GYM = "0.26.2"
-F1TENTH_GYM_SHARED = ("numpy", "numba", "llvmlite", "scipy", "pillow", "pyyaml")
-F1TENTH_GYM_DRIVER = Path(__file__).resolve().parent / "peers" / "f1tenth_gym_driver.py"
 MAP_RESOLUTION = 0.05  # m per pixel, the f1tenth maps' usual resolution
 CENTERLINE_DS = 0.02  # m between the centerline samples the peer's pure pursuit follows
 
@@ -286,7 +271,7 @@ def main() -> None:
     )
     parser.add_argument(
         "--f1tenth-gym-source",
-        default=F1TENTH_GYM_SOURCE,
+        default=SOURCE,
         help="git+URL@ref, or a local git directory or checkout PATH[@ref] (ref: branch or tag)",
     )
     args = parser.parse_args()
@@ -321,106 +306,6 @@ def main() -> None:
     if args.env:
         print_env_table(args, vehicle, lidar)
     print(machine(load_before))  # after the runs: the load average before and after them
-
-
-def git(*cmd: str) -> str:
-    env = dict(os.environ, GIT_TERMINAL_PROMPT="0")  # fail, not prompt, on a missing repository
-    out = subprocess.run(["git", *cmd], capture_output=True, text=True, env=env, timeout=600)
-    if out.returncode:
-        raise RuntimeError(f"git {' '.join(cmd)}: {out.stderr.strip()}")
-    return out.stdout
-
-
-def split_source(source: str) -> tuple[str, str]:
-    """(repository, ref) of `git+URL@ref` or `PATH@ref`; the ref defaults to main."""
-    source = source.removeprefix("git+")
-    repo, at, ref = source.rpartition("@")
-    if not at or "/" in ref or ":" in ref:  # no ref, or the @ of the URL itself (git@host:...)
-        return source, "main"
-    return repo, ref
-
-
-def f1tenth_gym_python(source: str) -> tuple[Path, dict]:
-    """The interpreter of the f1tenth_gym environment, created (once per commit) from `source`,
-    and what it holds: f1tenth_gym's commit and the versions pinned beside it."""
-    repo, ref = split_source(source)
-    local = Path(repo).expanduser().exists()
-    if local:
-        commit = git("-C", repo, "rev-parse", "--verify", f"{ref}^{{commit}}").strip()
-    else:
-        found = git("ls-remote", repo, ref).split()
-        if not found:
-            raise RuntimeError(f"{repo} has no branch or tag {ref!r}")
-        commit = found[0]
-    want = {
-        "f1tenth_gym": commit,
-        "gym": F1TENTH_GYM_GYM,
-        **{name: importlib.metadata.version(name) for name in F1TENTH_GYM_SHARED},
-        "python": f"{sys.version_info.major}.{sys.version_info.minor}",
-    }
-    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
-    root = cache / "f1exp" / "peers" / "f1tenth_gym"
-    stamp, python = root / "f1exp-installed.json", root / "bin" / "python"
-    if stamp.exists() and json.loads(stamp.read_text()) == want:
-        return python, want
-    print(f"installing f1tenth_gym {commit[:7]} from {repo} into {root} ...", file=sys.stderr)
-    start = time.perf_counter()
-    venv = ["uv", "venv", "--clear", "-q", "--python", want["python"], str(root)]
-    subprocess.run(venv, check=True)
-    pip = ["uv", "pip", "install", "-q", "--python", str(python)]
-    with tempfile.TemporaryDirectory() as tmp:
-        gitdir = repo
-        if not local:  # a shallow bare clone of the ref to archive from
-            gitdir = f"{tmp}/repo.git"
-            git("clone", "-q", "--bare", "--depth", "1", "--branch", ref, repo, gitdir)
-            commit = want["f1tenth_gym"] = git("-C", gitdir, "rev-parse", "HEAD").strip()
-        # setup.py and the package's Python files, all it installs (it declares no package data)
-        git("-C", gitdir, "archive", "-o", f"{tmp}/src.tar", commit, "setup.py", "gym/*.py")
-        with tarfile.open(f"{tmp}/src.tar") as tar:
-            tar.extractall(f"{tmp}/src", filter="data")
-        subprocess.run([*pip, "--no-deps", f"{tmp}/src"], check=True)
-    pins = [f"{name}=={want[name]}" for name in ("gym", *F1TENTH_GYM_SHARED)]
-    subprocess.run([*pip, *pins], check=True)
-    stamp.write_text(json.dumps(want))
-    print(f"installed in {time.perf_counter() - start:.0f} s", file=sys.stderr)
-    return python, want
-
-
-class F1tenthGym:
-    """The driver subprocess on one map: its description, then scans and timed runs on request."""
-
-    def __init__(self, python: Path, installed: dict, folder: Path, control_dt, args, wheelbase):
-        self.installed = installed  # f1tenth_gym's commit and the versions beside it
-        self.log = tempfile.TemporaryFile("w+")  # its stderr, shown if it fails
-        cmd = [str(python), str(F1TENTH_GYM_DRIVER), "--map", str(folder / "track")]
-        cmd += ["--centerline", str(folder / "centerline.npz"), "--control-dt", str(control_dt)]
-        cmd += ["--speed", str(args.speed), "--lookahead", str(args.lookahead)]
-        cmd += ["--wheelbase", str(wheelbase)]
-        env = dict(os.environ)
-        env.pop("VIRTUAL_ENV", None)
-        self.proc = subprocess.Popen(
-            cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, text=True, env=env
-        )
-        self.info = self._read()
-
-    def _read(self) -> dict:
-        line = self.proc.stdout.readline()
-        if not line:
-            self.proc.wait()
-            self.log.seek(0)
-            tail = self.log.read()[-3000:]
-            raise RuntimeError(f"f1tenth_gym driver exited ({self.proc.returncode}):\n{tail}")
-        return json.loads(line)
-
-    def ask(self, request: dict) -> dict:
-        self.proc.stdin.write(json.dumps(request) + "\n")
-        self.proc.stdin.flush()
-        return self._read()
-
-    def close(self) -> None:
-        self.proc.stdin.close()
-        self.proc.wait()
-        self.log.close()
 
 
 def start_peer(args, track, vehicle, control_dt: float, folder: Path):
