@@ -98,6 +98,14 @@ def parse_args() -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--sizes", nargs="*", default=list(SIZES), choices=list(SIZES))
     p.add_argument("--threads", type=int, default=2, help="torch threads, both sides")
+    p.add_argument(
+        "--peer-compile",
+        nargs="*",
+        default=["XS", "XS="],
+        choices=list(SIZES),
+        help="sizes at which sheeprl also runs compiled (a cold compile of its XS update took\n"
+        "13 CPU minutes here; the inductor cache under /tmp serves later runs)",
+    )
     p.add_argument("--repeats", type=int, default=3, help="interleaved repeats per size")
     p.add_argument("--updates", type=int, default=3, help="timed updates per repeat and side")
     p.add_argument("--warmup", type=int, default=2, help="untimed updates before each repeat's")
@@ -200,6 +208,9 @@ def main() -> None:
         peers = {}
         for setting in PEER_SETTINGS:
             label = setting[0]
+            if setting[2] and size not in args.peer_compile:
+                failures[size, label] = "not asked for (--peer-compile)"
+                continue
             try:
                 peers[label] = Sheeprl(python, peer_size, setting, args)
             except RuntimeError as err:
@@ -281,7 +292,7 @@ def main() -> None:
             print(f"     float32 eager against float32 eager: {ratio:.2f}x")
         for (z, label), why in failures.items():
             if z == size:
-                print(f"     {label} did not run: {why}")
+                print(f"     {label}: not run: {why}")
     print(
         "s/update: wall-clock median over every timed update, min: fastest; x peer best: "
         "sheeprl's fastest median of the same precision over ours; parameters: the trained ones "
