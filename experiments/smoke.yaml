@@ -26,6 +26,8 @@ eval:
   time_limit: 8.0
 agent:
   compile: false   # its ~300 updates would wait longer for the compiler than they take
+  compute_dtype: float32  # what auto takes for these small eager updates, without its probe
+                          # (seconds of a one-minute run; tests/dreamer/test_dtype_probe.py)
   replay:
     batch: 4
     length: 16

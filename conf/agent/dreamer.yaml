@@ -66,11 +66,31 @@ opt:
   agc: 0.3              # AGC: each tensor's gradient norm <= agc x max(agc_pmin, its norm)
   agc_pmin: 1.0e-3
   max_norm: 100.0       # clip: global_norm threshold (an alternative; the reference uses AGC)
-compute_dtype: bfloat16 # imagination + actor-critic matmuls (reference: bfloat16 compute, float32
-                        # parameters) | float32
-compute_world_model: false  # true: the world model's update in compute_dtype too, as the
-                        # reference (the filter's weights cast once per sequence): faster at
-                        # size12m, slower at the cpu preset (README Results, update cost)
+compute_dtype: auto     # imagination + actor-critic matmuls: auto | float32 | bfloat16 (reference:
+                        # bfloat16 compute, float32 parameters). auto: bfloat16 where it is faster
+                        # on this machine (f1exp/dreamer/dtype_probe.py), never on a CPU without
+                        # AMX or AVX-512 BF16, where every cast costs and nothing is gained
+compute_world_model: auto  # auto | true | false. true: the world model's update in compute_dtype
+                        # too, as the reference (the filter's weights cast once per sequence):
+                        # faster at size12m, at the cpu preset slower on Intel AMX, faster on
+                        # AMD Zen 5 (README Results, update cost); auto: where the probe finds
+                        # it faster
+# auto's choice and the probe's figures are logged, in TensorBoard (text compute_dtype, hparams)
+# and run.json (details.compute), and kept in the checkpoint: resume= keeps it on the same machine
+# (CPU model and class, torch threads) and decides again on another one.
+dtype_probe:            # how auto decides, at the first update (the trainer: at start)
+  length: 16            # steps of the world model's sequences (the real length scaled from
+                        # these: every filter step is alike)
+  imag_length: 2        # imagined steps, from the real batch x imag_last starts (scaled likewise)
+  warmup: 0             # untimed rounds after each part's first run (which records its heavy
+                        # ops and warms up allocations and kernels)
+  repeats: 3            # timed rounds at least, each part once in every dtype (interleaved);
+                        # medians
+  seconds: 2.0          # more rounds while the timed ones took less (small models: quick, noisy)
+  margin: 0.05          # a lower-precision setting must be this fraction faster to be taken:
+                        # declining a smaller gain costs less than that, and the probe's noise
+                        # on a shared machine is about as large
+  seed: 0               # of the probe's random batch (its values do not change the cost)
 compile: true           # torch.compile the RSSM loop bodies (f1exp/dreamer/rssm.py): on CPU about
                         # 1.5x faster bfloat16 updates (cpu preset 0.50-0.68 -> 0.33-0.39 s), 1.2x
                         # in float32 (experiments/results/bench_peers.txt);

@@ -1,6 +1,6 @@
 # DreamerV3 size12m (reference configs.yaml): RSSM deter 2048, hidden 256, 32 x 16 latents, MLPs 256.
-# At this size agent.compute_world_model=true (the world model in bfloat16 too) makes updates
-# faster (README Results, update cost); the smaller presets gain nothing from it.
+# At this size the world model in bfloat16 too makes updates faster on CPUs with AMX or AVX-512
+# BF16 (README Results, update cost): agent.compute_world_model=auto finds and takes it.
 deter: 2048
 hidden: 256
 stoch: 32

@@ -7,6 +7,8 @@ Trainer API
     print(param_summary(agent))                               # world model / actor / critic
     state = agent.initial_state(num_envs)
     action, state = agent.policy(obs, state, is_first, explore=True)
+    agent.resolve_compute()                                   # agent.compute_dtype: auto probes
+                                                              # here (else at the first update)
     metrics = agent.train_step(batch)
     agent.state_dict() / agent.load_state_dict(sd)            # modules, optimiser, EMA stats
 

@@ -16,6 +16,7 @@ from hydra.utils import instantiate
 from torch import nn
 
 from .behavior import ActorCritic
+from .compute import ComputeChoice, candidates, check_settings, machine_key
 from .cpu_memory import retain_freed_memory
 from .nets import MLP
 from .optim import LaProp, count_params
@@ -30,7 +31,6 @@ COMPILE_CACHE = Path.home() / ".cache" / "f1exp" / "torchinductor"
 # process shares one filter_step and img_step code object and every MLP one wrapper, each
 # instance and grad mode being a variant; past the limit dynamo silently runs the rest eagerly.
 COMPILED_VARIANTS = 64
-COMPUTE_DTYPES = {"float32": torch.float32, "bfloat16": torch.bfloat16}
 
 
 class PolicyState(NamedTuple):
@@ -61,6 +61,7 @@ class DreamerAgent:
         self.cfg = agent
         self.device = torch.device(device)
         self.obs_keys = sorted(obs_space.spaces)
+        self.obs_space = dict(obs_space.spaces)
         self.act_dim = act_dim
         self.wm = WorldModel(obs_space, act_dim, agent, model, encoder)
         self.ac = ActorCritic(self.wm.rssm.feat_dim, act_dim, agent, model.units)
@@ -69,12 +70,10 @@ class DreamerAgent:
         self.opt = LaProp(self.param_groups(), **agent.opt)
         self.updates = 0
         self.nonfinite_skips = 0
-        if agent.compute_dtype not in COMPUTE_DTYPES:
-            raise ValueError(
-                f"agent.compute_dtype = {agent.compute_dtype!r}: use one of "
-                f"{sorted(COMPUTE_DTYPES)}"
-            )
-        self.compute_dtype = COMPUTE_DTYPES[agent.compute_dtype]
+        check_settings(agent.compute_dtype, agent.compute_world_model)
+        # What the update computes in: decided at the first update, or by the trainer at start
+        # (resolve_compute); acting never needs it, so evaluating and driving never probe.
+        self.compute: ComputeChoice | None = None
         if int(agent.compile_after) < 0:
             raise ValueError(f"agent.compile_after must be >= 0, got {agent.compile_after}")
         self.compiled = self.compile_failed = False
@@ -83,17 +82,27 @@ class DreamerAgent:
         if self.device.type == "cpu" and m.retain:
             retain_freed_memory(m.mmap_threshold, m.trim_threshold, m.top_pad)
 
+    def resolve_compute(self) -> ComputeChoice:
+        """agent.compute_dtype and agent.compute_world_model as this machine runs them: as
+        configured, or for `auto` by the CPU's instruction sets or a probe of a few seconds
+        (f1exp/dreamer/dtype_probe.py); logged once."""
+        if self.compute is None:
+            from .dtype_probe import decide
+
+            self.compute = decide(self)
+            log.info(self.compute.line())
+        return self.compute
+
     def autocast(self, enabled: bool = True):
         """Matmuls in the compute dtype (reference: bfloat16 compute, float32 parameters);
         distributions and losses cast their inputs to float32. Always used for imagination and
-        the actor-critic (batches of B x T x H rows); for the world model's update only with
-        agent.compute_world_model, since its sequential filter runs on only B rows per step,
-        where bfloat16 pays at size12m but not at the cpu preset (README Results, update
-        cost)."""
+        the actor-critic (batches of B x T x H rows); for the world model's update only where
+        compute_world_model resolved to true, since its sequential filter runs on only B rows
+        per step, where bfloat16 pays at size12m but not always at the cpu preset (README
+        Results, update cost)."""
+        dtype = self.resolve_compute().torch_dtype
         return torch.autocast(
-            self.device.type,
-            dtype=self.compute_dtype,
-            enabled=enabled and self.compute_dtype != torch.float32,
+            self.device.type, dtype=dtype, enabled=enabled and dtype != torch.float32
         )
 
     # ----- parameters -----
@@ -174,6 +183,7 @@ class DreamerAgent:
         """One update of world model, actor and critic on a (B, T) batch; returns metrics.
         If an input, the loss or a gradient is not finite, nothing is updated (weights, optimiser
         moments, return statistics, slow critic) and train/nonfinite_skips counts it."""
+        self.resolve_compute()  # before the timer of the first update starts
         if self.compiled or not self._compile_due():
             out = self._update(batch)
         else:
@@ -220,7 +230,7 @@ class DreamerAgent:
         start = time.perf_counter()
         batch = self._to_device(batch)
         self.modules.train()
-        with self.autocast(enabled=bool(self.cfg.compute_world_model)):
+        with self.autocast(enabled=self.compute.world_model):
             wm_loss, metrics, (deter, stoch, feat) = self.wm.loss(batch)
         with self.autocast():
             ac_loss, ac_metrics, ret_stats = self.ac.loss(self.wm, deter, stoch, feat, batch)
@@ -268,15 +278,40 @@ class DreamerAgent:
         }
         if with_optimizer:
             state["optimizer"] = self.opt.state_dict()
+        if self.compute is not None:  # what auto chose and why, for a resumed run and the record
+            state["compute"] = self.compute.state()
         return state
 
     def load_state_dict(self, state: Mapping) -> None:
-        """A state without "optimizer" (weights only) leaves the optimiser fresh."""
+        """A state without "optimizer" (weights only) leaves the optimiser fresh. Its compute
+        choice is kept where this agent has yet to decide one (an `auto` setting) and the
+        state's was decided for the same settings on the same machine (CPU model and class,
+        torch threads); on another machine `auto` decides again. Explicit settings decide
+        for themselves."""
         self.modules.load_state_dict(state["modules"])
+        self._adopt_compute(state.get("compute"))  # absent in checkpoints before auto
         if "optimizer" in state:
             self.opt.load_state_dict(state["optimizer"])
         self.updates = int(state["updates"])
         self.nonfinite_skips = int(state["nonfinite_skips"])
+
+    def _adopt_compute(self, saved: Mapping | None) -> None:
+        options = candidates(self.cfg.compute_dtype, self.cfg.compute_world_model)
+        if saved is None or self.compute is not None or len(options) == 1:
+            return
+        kept = ComputeChoice.from_state(dict(saved))
+        if kept.machine != machine_key(self.device):
+            log.info(
+                "compute dtype: the checkpoint's was chosen on %s; deciding again", kept.machine
+            )
+            return
+        if kept.source == "config" or kept.candidate not in options:
+            return  # decided under other settings (a resume may change them)
+        if kept.source != "checkpoint":
+            why = f"kept from the checkpoint, same machine; {kept.reason}"
+            kept = ComputeChoice(**{**kept.state(), "source": "checkpoint", "reason": why})
+        self.compute = kept
+        log.info(self.compute.line())
 
 
 def build_agent(

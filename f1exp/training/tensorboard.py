@@ -39,6 +39,9 @@ class TensorBoardLogger:
         text = OmegaConf.to_yaml(cfg, resolve=True)
         self.writer.add_text("config", "```\n" + text + "\n```", 0)
 
+    def text(self, tag: str, text: str, step: int) -> None:
+        self.writer.add_text(tag, text, step)
+
     def hparams(self, hparams: dict[str, float | int | str], final: dict[str, float]) -> None:
         """The run's main settings beside its final evaluation (TensorBoard's HParams tab)."""
         self.writer.add_hparams(hparams, {f"hparam/{k}": v for k, v in final.items()}, run_name=".")

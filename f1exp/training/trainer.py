@@ -101,11 +101,14 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         log.info(
             "resumed %s at env step %d (%d updates)", cfg.resume, counters.step, counters.updates
         )
+    compute = agent.resolve_compute()  # agent.compute_dtype: auto probes here (logged)
 
     logger = instantiate(cfg.logger)(
         run_dir=run_dir, total_steps=int(t.steps), start_step=counters.step
     )
     logger.config(cfg)
+    logger.text("compute_dtype", compute.line(), counters.step)
+    hparams = {**hyperparameters(cfg), **compute.hparams()}
     prefill = policy_context(cfg, obs_space, rng=np.random.default_rng(int(cfg.seed)))
     collector = Collector(
         envs,
@@ -183,9 +186,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                     checkpoint()
             if stop:  # the step under way is done: keep everything up to it
                 checkpoint()
-                logger.hparams(
-                    hyperparameters(cfg), {k: v for k, v in final.items() if v is not None}
-                )
+                logger.hparams(hparams, {k: v for k, v in final.items() if v is not None})
                 raise RunStopped(
                     f"stopped by {stop.name} at env step {counters.step}: checkpoint written; "
                     f"continue with resume={run_dir}",
@@ -194,7 +195,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                 )
             final = evaluate(counters.step)
             checkpoint()
-            logger.hparams(hyperparameters(cfg), {k: v for k, v in final.items() if v is not None})
+            logger.hparams(hparams, {k: v for k, v in final.items() if v is not None})
         finally:
             logger.close()
             envs.close()
@@ -210,6 +211,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         "updates": counters.updates,
         "first_lap_step": first_lap_step,
         **final,
+        "compute": compute.state(),  # run.json: what auto chose, and the probe's figures
     }
 
 
@@ -227,7 +229,9 @@ def train_objective(cfg: DictConfig, run_dir: Path) -> Outcome:
 
 
 # What a resumed run may change from the command line: how far it goes and how the machine runs
-# it (threads, device, torch.compile: the same maths); everything else is the run's own config.
+# it (threads, device, torch.compile: the same maths; the compute dtype: the same maths to its
+# precision, e.g. auto for a run moved to a CPU without bfloat16); everything else is the run's
+# own config.
 RESUME_OVERRIDES = (
     "trainer.steps",
     "trainer.torch_threads",
@@ -236,6 +240,8 @@ RESUME_OVERRIDES = (
     "agent.compile",
     "agent.compile_after",
     "agent.compile_mlps",
+    "agent.compute_dtype",
+    "agent.compute_world_model",
     "agent.rssm.batched_weight_grad",
 )
 

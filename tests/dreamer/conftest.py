@@ -49,6 +49,10 @@ def make_cfg(model: str | dict = "tiny", encoder: str = "mlp", **agent_overrides
     overrides = [f"encoder={encoder}", "agent=dreamer"]
     # eager unless a test asks for torch.compile (tests/dreamer/test_compile.py does)
     agent_overrides.setdefault("compile", "false")
+    # explicit, as the defaults were before auto: auto's probe would cost every agent that
+    # trains a second or more (tests/dreamer/test_dtype_probe.py exercises auto)
+    agent_overrides.setdefault("compute_dtype", "bfloat16")
+    agent_overrides.setdefault("compute_world_model", "false")
     overrides += [f"agent.{k.replace('__', '.')}={v}" for k, v in agent_overrides.items()]
     if isinstance(model, str) and model != "tiny":
         overrides.append(f"model={model}")

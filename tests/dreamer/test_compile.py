@@ -13,6 +13,7 @@ def make_agent(space, helpers, **overrides):
     return build_agent(helpers.make_cfg(**overrides), space, helpers.act_space)
 
 
+@pytest.mark.integration  # the compiler: tens of seconds per agent
 @pytest.mark.parametrize("compile_mlps", [False, True])
 def test_compiled_update_matches_the_eager_one(space, helpers, compile_mlps):
     settings = dict(compute_dtype="float32", imag_last=4, compile_mlps=compile_mlps)
@@ -54,6 +55,7 @@ def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog):
     assert "train/compile_seconds" not in out
 
 
+@pytest.mark.integration
 def test_compiled_bfloat16_world_model_update_matches_the_eager_one(space, helpers):
     """agent.compute_world_model: the filter on weights cast once (torch.func.functional_call)
     compiles, and its world-model loss agrees with eager's to bfloat16 precision."""
