@@ -22,3 +22,6 @@ lidar_near_range: 5.0    # m: first mj_multiRay pass's cutoff (f1exp.sim.raycast
 # planar: exact 2-D casting on the shared wall faces (compiled, numba), >10x faster, within
 # 1e-4 m of mujoco's scan; mujoco: mj_multiRay on the shared ray scene (f1exp/sim/lidar_casters.py)
 lidar_caster: planar
+# m: MuJoCo's contact check runs only where a wall is nearer than this to the footprint (a 2-D
+# test decides the rest: f1exp/sim/wall_proximity.py); far above MuJoCo's micrometre tolerances
+contact_margin: 1.0e-3

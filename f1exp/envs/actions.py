@@ -34,17 +34,10 @@ class ActionScaler:
         is a ValueError; a non-finite component is replaced (and counted), steering by 0
         (straight ahead) and speed by the allowed speed closest to standstill; then both are
         clipped. Computed in float64, so a finite value beyond float32's range is clipped."""
-        try:
-            a = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError):  # ragged or not numbers
-            raise ValueError(
-                f"action must have shape (2,) = (steering, speed) in [-1, 1], got {action!r}"
-            ) from None
-        if a.shape != (2,):
-            raise ValueError(
-                f"action must have shape (2,) = (steering, speed) in [-1, 1], got shape {a.shape}"
-            )
-        a0, a1 = a.tolist()  # plain floats: this runs every control step
+        if type(action) is np.ndarray and action.shape == (2,) and action.dtype in _FLOATS:
+            a0, a1 = action.tolist()  # the policies' form: plain floats, exact, at once
+        else:
+            a0, a1 = _as_pair(action)
         replaced = 0
         if not math.isfinite(a0):
             a0, replaced = 0.0, 1
@@ -72,3 +65,22 @@ class ActionScaler:
         a0 = steer / self.steer_max
         a1 = 2.0 * (speed - self.v_min) / (self.v_max - self.v_min) - 1.0
         return np.clip(np.array([a0, a1], dtype=np.float32), -1.0, 1.0)
+
+
+_FLOATS = (np.dtype(np.float32), np.dtype(np.float64))  # tolist() gives their exact values
+
+
+def _as_pair(action) -> tuple[float, float]:
+    """Any action as two float64 values, or the ValueError of a wrong shape."""
+    try:
+        a = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError):  # ragged or not numbers
+        raise ValueError(
+            f"action must have shape (2,) = (steering, speed) in [-1, 1], got {action!r}"
+        ) from None
+    if a.shape != (2,):
+        raise ValueError(
+            f"action must have shape (2,) = (steering, speed) in [-1, 1], got shape {a.shape}"
+        )
+    a0, a1 = a.tolist()
+    return a0, a1

@@ -172,7 +172,7 @@ class RaceEnv(gym.Env):
         self.prev_action = np.zeros(2, dtype=np.float32)
         s, _, _ = self.track.project(state.pose[:2])
         self.laps.reset(float(s), self.t)
-        self.trajectory = [state.pose[:2].copy()]
+        self.trajectory = [(state.x, state.y)]  # base_link positions, one per reset and step
         scan = self.sensor.measure(self.sim.scan(), self.np_random)
         self._last_scan = scan
         return self._observe(state, scan), self._info(state, scan, collision=False)
@@ -183,26 +183,26 @@ class RaceEnv(gym.Env):
         action = np.array([a0, a1], dtype=np.float32)
         steer, speed = self.delay(self.actions.command(a0, a1))
         state = self.sim.step(steer, speed)
-        self.t += self.sim.control_dt
+        dt = self.sim.control_dt
+        self.t += dt
         self.steps += 1
         scan = self.sensor.measure(self.sim.scan(), self.np_random)
         self._last_scan = scan
-        xy = np.array([state.x, state.y])
-        self.trajectory.append(xy)
+        self.trajectory.append((state.x, state.y))
 
         # The last step's s as hint: a local search, and the car stays on its own stretch of road
-        # where two stretches come close.
-        s, lateral, heading = self.track.project(xy, hint=self.laps.s)
-        delta = self.laps.update(float(s), self.t)
+        # where two stretches come close. Plain floats in and out.
+        s, lateral, heading = self.track.project_point(state.x, state.y, self.laps.s)
+        delta = self.laps.update(s, self.t)
         collision = bool(self.sim.collision)
         ctx = StepContext(
             delta_progress=delta,
             track_length=self.track.length,
-            dt=self.sim.control_dt,
+            dt=dt,
             speed=state.speed,
-            heading_error=float((state.yaw - heading + np.pi) % (2 * np.pi) - np.pi),
-            lateral=float(lateral),
-            half_width=self._half_width(float(s), float(lateral)),
+            heading_error=(state.yaw - heading + math.pi) % (2 * math.pi) - math.pi,
+            lateral=lateral,
+            half_width=self._half_width(s, lateral),
             collision=collision,
             action=action,
             prev_action=self.prev_action,

@@ -52,18 +52,23 @@ class LidarSensor:
 
     def measure(self, true_ranges: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """What the sensor reports for exact ray-cast distances: Gaussian noise, dropped beams
-        (no return: they read max_range, as a driver reads a missing return), then clipping."""
-        ranges = np.array(true_ranges, dtype=np.float64)  # a copy: the caller's stays exact
+        (no return: they read max_range, as a driver reads a missing return), then clipping.
+        A new float64 array: the caller's stays exact. The draws, in this order: one standard
+        normal per beam (noise_std > 0), one uniform per beam (dropout > 0)."""
+        truth = np.ascontiguousarray(true_ranges, dtype=np.float64)  # one compiled signature
+        noise, dropped = _NO_NOISE, _NO_DROPOUT
         if self.noise_std > 0.0:
-            noise = rng.standard_normal(ranges.shape)
-            noise *= self.noise_std
-            ranges += noise
+            noise = rng.standard_normal(truth.size)
         if self.dropout > 0.0:
-            ranges[rng.random(ranges.shape) < self.dropout] = self.max_range
-        # minimum/maximum in place rather than np.clip (the same NaN handling, a third of the
-        # overhead: this runs every step)
-        np.maximum(ranges, self.min_range, out=ranges)
-        return np.minimum(ranges, self.max_range, out=ranges)
+            dropped = rng.random(truth.size) < self.dropout
+        std, low, high = float(self.noise_std), float(self.min_range), float(self.max_range)
+        flat = _noisy_clipped(truth.reshape(-1), noise, std, dropped, low, high)
+        return flat.reshape(truth.shape)
+
+
+# The kernel's "no noise" and "no dropped beams" (empty arrays: one compiled signature).
+_NO_NOISE = np.empty(0, np.float64)
+_NO_DROPOUT = np.empty(0, np.bool_)
 
 
 def preprocess_scan(ranges: np.ndarray, max_range: float, downsample: int) -> np.ndarray:
@@ -85,8 +90,22 @@ def preprocess_scan(ranges: np.ndarray, max_range: float, downsample: int) -> np
         )
     # Pool first, then clean the pooled values: fmin skips NaN, so a group's minimum is its
     # smallest number (NaN only if all are NaN), and cleaning commutes with the minimum: the same
-    # result as cleaning every beam first, at a tenth of the work.
-    with np.errstate(over="ignore"):  # a finite range beyond float32 becomes inf: max range
-        r = np.fmin.reduce(r.reshape(-1, downsample), axis=1).astype(np.float32)
-    r = np.fmax(np.fmin(r, max_range), 0.0)  # NaN, +inf -> max_range; -inf, negative -> 0
-    return (r / max_range).astype(np.float32)
+    # result as cleaning every beam first, at a tenth of the work. Compiled (scan_kernels).
+    # float64, one compiled signature: exact from float32, and the minimum the same
+    return _min_pool(np.ascontiguousarray(r, dtype=np.float64), int(downsample), float(max_range))
+
+
+# The compiled kernels (scan_kernels.py), imported at their first call: numba's import takes
+# about a second, and `import f1exp` must stay quick. Each stub then puts the kernel in its place.
+def _noisy_clipped(*args):
+    global _noisy_clipped
+    from f1exp.sensors.scan_kernels import noisy_clipped as _noisy_clipped
+
+    return _noisy_clipped(*args)
+
+
+def _min_pool(*args):
+    global _min_pool
+    from f1exp.sensors.scan_kernels import min_pool as _min_pool
+
+    return _min_pool(*args)

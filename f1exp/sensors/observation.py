@@ -44,12 +44,12 @@ def build_observation(
     speed, steering = float(speed), float(steering)
     speed = speed if math.isfinite(speed) else 0.0
     steering = min(1.0, max(-1.0, steering / steer_max)) if math.isfinite(steering) else 0.0
-    prev = np.asarray(prev_action, dtype=np.float32).reshape(2).tolist()
+    p0, p1 = np.asarray(prev_action, dtype=np.float32).reshape(2).tolist()
     return {
         "lidar": preprocess_scan(scan, max_range, downsample),
         "speed": np.array([speed / speed_scale], dtype=np.float32),
         "steering": np.array([steering], dtype=np.float32),
-        "prev_action": np.array([_unit(v) for v in prev], dtype=np.float32),
+        "prev_action": np.array([_unit(p0), _unit(p1)], dtype=np.float32),
     }
 
 

@@ -53,7 +53,7 @@ class SingleTrackModel:
         self._yaw_k = p.mu * p.m / (p.I * p.wheelbase)
         self._slip_k = p.mu / p.wheelbase
         # Everything the compiled functions read, in the order listed above them (bottom).
-        self._params = tuple(
+        self.params = tuple(
             float(v)
             for v in (
                 self._L, self._lr_over_L, self._yaw_k, self._slip_k, p.lf, p.lr, p.h, p.C_Sf,
@@ -79,21 +79,21 @@ class SingleTrackModel:
     # -- right-hand sides and integration (compiled functions below) ----------------------
     def kinematic(self, s: State, sv: float, a: float) -> State:
         """Kinematic single-track derivative at the CoG (constrained inputs sv, a)."""
-        return _kinematic(s, sv, a, self._params)
+        return _kinematic(s, sv, a, self.params)
 
     def dynamic(self, s: State, sv: float, a: float) -> State:
         """ST derivative with linear tyres and longitudinal load transfer (needs v > 0)."""
-        return _dynamic(s, sv, a, self._params)
+        return _dynamic(s, sv, a, self.params)
 
     def derivatives(self, s: State, sv: float, a: float) -> State:
         """Constrained right-hand side: kinematic below `kinematic_below`, ST above."""
-        return _derivatives(s, sv, a, self._params)
+        return _derivatives(s, sv, a, self.params)
 
     def rk4(self, s: State, sv: float, a: float, dt: float) -> State:
         """One classical Runge-Kutta step with the inputs held (constraints re-applied at every
         stage, as CommonRoad and f1tenth_gym); the steering angle is kept inside its limits,
         which a stage taken from inside the limits can overshoot by up to sv_max * dt."""
-        return _rk4(s, sv, a, dt, self._params)
+        return _rk4(s, sv, a, dt, self.params)
 
     def rk4_amplification(self, dt: float) -> float:
         """Largest RK4 amplification factor of the ST model's lateral (yaw rate, slip) modes.
@@ -129,7 +129,7 @@ class SingleTrackModel:
 
 
 # -- compiled maths --------------------------------------------------------------------------
-# p = SingleTrackModel._params: (L, lr / L, yaw factor mu m / (I L), slip factor mu / L, lf, lr,
+# p = SingleTrackModel.params: (L, lr / L, yaw factor mu m / (I L), slip factor mu / L, lf, lr,
 # h, C_Sf, C_Sr, s_min, s_max, sv_min, sv_max, v_min, v_max, v_switch, a_max, kinematic_below)
 
 

@@ -122,7 +122,11 @@ class MujocoBackend(SimBackend):
         self._chassis = m.geom("chassis").id
         self._contact_sensor = m.sensor("chassis_contacts").adr[0]
         self._drive_force = vehicle.m * vehicle.a_max
-        self._steer_cmd = 0.0
+        # The arrays of self.data, once: MjData builds a new numpy view at every attribute read
+        # (several per physics step); its buffers never move.
+        d = self.data
+        self._qpos, self._qvel, self._ctrl, self._sensordata = d.qpos, d.qvel, d.ctrl, d.sensordata
+        self._steer_cmd = 0.0  # the bicycle angle that ctrl's two knuckle targets hold
         self._collision = False
         self.reset(track.pose_at(0.0))
 
@@ -145,6 +149,11 @@ class MujocoBackend(SimBackend):
         m.actuator_gainprm[self._drive, 0], m.actuator_biasprm[self._drive, 2] = kv, -kv
         mujoco.mj_setConst(m, self.data)
         self.vehicle, self._drive_force = vehicle, vehicle.m * vehicle.a_max
+        # ctrl's knuckle targets stay those of the held bicycle angle (step relies on it)
+        left, right = self._steer_act
+        self._ctrl[left], self._ctrl[right] = ackermann(
+            self._steer_cmd, vehicle.wheelbase, self.car.track_width
+        )
 
     def reset(self, pose: np.ndarray, speed: float = 0.0) -> CarState:
         x, y, yaw = (float(v) for v in pose)
@@ -161,9 +170,9 @@ class MujocoBackend(SimBackend):
         return self.state
 
     def step(self, steer: float, speed: float) -> CarState:
-        veh, d = self.vehicle, self.data
+        veh, d, ctrl, sensordata = self.vehicle, self.data, self._ctrl, self._sensordata
         target = min(max(float(steer), veh.s_min), veh.s_max)
-        d.ctrl[self._drive] = min(max(float(speed), veh.v_min), veh.v_max)
+        ctrl[self._drive] = min(max(float(speed), veh.v_min), veh.v_max)
         self._limit_drive_force(self._speed())
         m, left, right, sensor = self.model, *self._steer_act, self._contact_sensor
         down, up = veh.sv_min * self.timestep, veh.sv_max * self.timestep
@@ -171,37 +180,37 @@ class MujocoBackend(SimBackend):
         cmd, touched = self._steer_cmd, 0.0
         for i in range(self.substeps):
             # The bicycle angle moves towards the target by at most one physics step's rate limit.
-            cmd += min(max(target - cmd, down), up)
-            d.ctrl[left], d.ctrl[right] = ackermann(cmd, wheelbase, track_width)
+            new = cmd + min(max(target - cmd, down), up)
+            if new != cmd:  # else the knuckles' targets stand (most steps, once it has arrived)
+                cmd = new
+                ctrl[left], ctrl[right] = ackermann(cmd, wheelbase, track_width)
             mujoco.mj_step2(m, d)
             if i:  # the contact sensor now describes the state this physics step started from
-                touched += d.sensordata[sensor]
+                touched += sensordata[sensor]
             mujoco.mj_step1(m, d)
         self._steer_cmd = cmd
         self._collision = touched > 0 or self._touching_wall()
         return self.state
 
     def scan(self) -> np.ndarray:
-        q, qpos = self._q, self.data.qpos
-        return self._caster.cast((float(qpos[q["x"]]), float(qpos[q["y"]]), float(qpos[q["yaw"]])))
+        q, qpos = self._q, self._qpos.tolist()
+        return self._caster.cast((qpos[q["x"]], qpos[q["y"]], qpos[q["yaw"]]))
 
     @property
     def state(self) -> CarState:
-        d, q, v = self.data, self._q, self._v
-        yaw = float(d.qpos[q["yaw"]])
+        q, v = self._q, self._v
+        qpos, qvel = self._qpos.tolist(), self._qvel.tolist()  # plain floats, at once
         steer = bicycle_angle(
-            float(d.qpos[q["steer_left"]]),
-            float(d.qpos[q["steer_right"]]),
-            self.vehicle.wheelbase,
+            qpos[q["steer_left"]], qpos[q["steer_right"]], self.vehicle.wheelbase,
             self.car.track_width,
-        )
+        )  # fmt: skip
         return CarState(
-            x=float(d.qpos[q["x"]]),
-            y=float(d.qpos[q["y"]]),
-            yaw=yaw,
+            x=qpos[q["x"]],
+            y=qpos[q["y"]],
+            yaw=qpos[q["yaw"]],
             speed=self._speed(),
             steer=steer,
-            yaw_rate=float(d.qvel[v["yaw"]]),
+            yaw_rate=qvel[v["yaw"]],
         )
 
     @property
@@ -212,10 +221,8 @@ class MujocoBackend(SimBackend):
 
     def _speed(self) -> float:
         """Forward speed of base_link, m/s."""
-        d, yaw = self.data, float(self.data.qpos[self._q["yaw"]])
-        return float(d.qvel[self._v["x"]]) * math.cos(yaw) + float(d.qvel[self._v["y"]]) * math.sin(
-            yaw
-        )
+        yaw, qvel = float(self._qpos[self._q["yaw"]]), self._qvel
+        return float(qvel[self._v["x"]]) * math.cos(yaw) + float(qvel[self._v["y"]]) * math.sin(yaw)
 
     def _touching_wall(self) -> bool:
         """Whether any contact of the current state involves the chassis (only walls can)."""

@@ -3,20 +3,32 @@ sim=mujoco and sim=single_track (`sim.lidar_caster=planar`, f1exp.sim.lidar_cast
 
 Walls are vertical and beams horizontal, so a beam's range is where it first crosses a wall
 polyline in the plane: the same road-side faces the shared MuJoCo ray scene is built from
-(f1exp.sim.scene; parity with mj_multiRay in tests/sim/test_parity.py). Per scan, segment by
-segment:
+(f1exp.sim.scene; parity with mj_multiRay in tests/sim/test_parity.py). Per scan:
 
-1. skip the segments whose road side faces away from the sensor (a beam from the road meets a
-   wall's road side first) and those that cannot come within max_range;
-2. a segment covers the beams between its end points' bearings (a beam through a vertex is
-   tested against both segments there): each such beam is intersected with it exactly and keeps
-   its nearest hit.
+1. the segments are taken in chunks of consecutive ones (about sqrt(segments) each: the chunk
+   tests and the segment tests of the chunks that survive them balance), nearest chunk first
+   (by the distance to its bounding circle); a chunk is skipped when every beam that could
+   reach its circle already has a nearer hit (nothing in it can lower those), or when the
+   circle lies beyond max_range;
+2. within a chunk, the segments whose road side faces away from the sensor (a beam from the
+   road meets a wall's road side first) and those that cannot come within max_range are
+   skipped;
+3. a segment covers the beams between its end points' bearings (a beam through a vertex is
+   tested against both segments there): each such beam is intersected with it exactly and
+   keeps its nearest hit.
 
-The loop is compiled (numba, as f1tenth_gym compiles its scan): per 1080-beam scan on the
-2-core machine (experiments/bench_sim.py) 0.028 ms on the oval and 0.044 ms on Spielberg,
-against 0.13 and 0.32 ms for the same algorithm in numpy (whose cost was the per-call overhead
-of about 50 array operations) and 0.52 / 0.71 ms for the two-pass mj_multiRay
-(`sim.lidar_caster=mujoco`).
+The skipping changes no range: a beam keeps the minimum of its hits, whichever order they come
+in, and a skipped segment's hits would all be farther than the beam's hit already found (up
+to the rounding of a beam that grazes a segment edge-on, within 1e-9 m of the chunk's circle:
+the circles are widened by that much). tests/sim/test_planar_rays.py checks the scans equal,
+bit for bit, those of the plain loop over every segment.
+
+The loop is compiled (numba, as f1tenth_gym compiles its scan). Per 1080-beam scan inside the
+kernel, on the 2-core machine (shared, so slower than alone): 14 us on Spielberg (2,724 wall
+segments in 54 chunks) against 39 us for the plain loop over every segment it replaced, and
+10 us against 24 us on the oval. Before the compiled loop, the same algorithm in numpy took
+0.32 ms on Spielberg (the per-call overhead of about 50 array operations), and the two-pass
+mj_multiRay (`sim.lidar_caster=mujoco`) 0.71 ms.
 The compiled code is cached beside this file (numba `cache=True`): the first scan on a fresh
 checkout compiles for about 2 s, later processes load it.
 """
@@ -33,6 +45,9 @@ from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.wall_pieces import away_from_road, validate_walls
 
 TWO_PI = 2.0 * math.pi
+# m by which a chunk's bounding circle is widened: far above the rounding of the geometry (about
+# 1e-14 m at 100 m), so every hit of a segment in the chunk computes at least this far out.
+_CIRCLE_SLACK = 1e-9
 
 
 class PlanarRayCaster:
@@ -50,71 +65,149 @@ class PlanarRayCaster:
         self, walls: Sequence[np.ndarray], lidar: LidarSensor, beam_tolerance: float = 1e-6
     ) -> None:
         polys = validate_walls(walls)
-        self.start = np.ascontiguousarray(np.vstack(polys), dtype=np.float64)
-        self.normal = np.ascontiguousarray(np.vstack(away_from_road(polys)), dtype=np.float64)
+        start = np.vstack(polys)
         first_vertex = np.cumsum([0] + [len(p) for p in polys[:-1]])
         # segment k runs from vertex k to vertex end[k] (the next one of the same polyline)
         self.end = np.concatenate(
             [f + (np.arange(len(p)) + 1) % len(p) for f, p in zip(first_vertex, polys, strict=True)]
         ).astype(np.int64)
-        edge = self.start[self.end] - self.start
+        edge = start[self.end] - start
         # a segment starting farther than max_range + its length is out of range; when the
         # whole scene fits within max_range from anywhere, none is (infinite reach)
-        self._reach2 = (lidar.max_range + np.hypot(edge[:, 0], edge[:, 1])) ** 2
-        extent = self.start.max(axis=0) - self.start.min(axis=0)
+        reach2 = (lidar.max_range + np.hypot(edge[:, 0], edge[:, 1])) ** 2
+        extent = start.max(axis=0) - start.min(axis=0)
         if float(np.hypot(*extent)) < lidar.max_range:
-            self._reach2[:] = np.inf
+            reach2[:] = np.inf
+        # Per segment: start x, y, road-away normal x, y, squared reach.
+        normal = np.vstack(away_from_road(polys))
+        self.segments = np.ascontiguousarray(np.column_stack([start, normal, reach2]))
+        self.bounds, self.circles = _chunks(start, self.end, [len(p) for p in polys])
         self.lidar = lidar
         self.beam_tolerance = float(beam_tolerance)
         angles = lidar.angles()
-        self._cos, self._sin = np.cos(angles), np.sin(angles)  # beam directions, sensor frame
+        self._dirs = np.stack([np.cos(angles), np.sin(angles)])  # beam directions, sensor frame
         # beam i sits at bearing (i - shift) * increment from the heading
         self._inv_inc = 1.0 / lidar.angle_increment
         self._shift = 0.5 * lidar.fov * self._inv_inc
 
     def cast(self, pose: np.ndarray) -> np.ndarray:
-        x, y, yaw = (float(v) for v in pose)
+        x, y, yaw = pose
+        x, y, yaw = float(x), float(y), float(yaw)
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(yaw)):
             raise ValueError(f"LiDAR pose must be finite, got {pose!r}")
         c, s = math.cos(yaw), math.sin(yaw)
-        out = np.full(self.lidar.beams, self.lidar.max_range)
-        offset = self.lidar.offset
+        lidar = self.lidar
+        out = np.full(lidar.beams, lidar.max_range)
         _cast(
-            self.start, self.end, self.normal, self._reach2,
-            x + offset * c, y + offset * s, c, s,
-            self._cos, self._sin, self._inv_inc, self._shift, self.beam_tolerance, out,
+            self.segments, self.end, self.bounds, self.circles, self._dirs,
+            x + lidar.offset * c, y + lidar.offset * s, c, s,
+            self._inv_inc, self._shift, self.beam_tolerance, lidar.max_range, out,
         )  # fmt: skip
         return out
 
 
+def _chunks(start: np.ndarray, end: np.ndarray, sizes: list[int]):
+    """(bounds, circles): chunk q holds segments bounds[q] to bounds[q + 1] - 1, about
+    sqrt(segments) consecutive ones of one polyline; circles[q] = (centre x, y, radius) holds
+    all their end points, widened by _CIRCLE_SLACK."""
+    per_chunk = max(1, round(math.sqrt(len(start))))
+    offsets = np.cumsum([0, *sizes])
+    bounds = np.unique(
+        np.concatenate(
+            [
+                np.append(np.arange(a, b, per_chunk), b)
+                for a, b in zip(offsets[:-1], offsets[1:], strict=True)
+            ]
+        )
+    )
+    circles = []
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+        points = np.vstack([start[a:b], start[end[a:b]]])
+        centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
+        radius = np.hypot(*(points - centre).T).max() + _CIRCLE_SLACK
+        circles.append([*centre, radius])
+    return bounds.astype(np.int64), np.array(circles)
+
+
 @numba.njit(cache=True, error_model="numpy")
-def _cast(start, end, normal, reach2, px, py, c, s, cos_b, sin_b, inv_inc, shift,
-          tolerance, out):  # fmt: skip
+def _wrap_pi(x):
+    """(x + pi) % 2 pi - pi, as Python's float modulo gives it, without its fmod (a fifth of
+    the scan) for x in [-2 pi, 2 pi): there fmod is exact and a subtraction of 2 pi too."""
+    y = x + math.pi
+    if 0.0 <= y < TWO_PI:
+        return y - math.pi
+    if TWO_PI <= y < 2.0 * TWO_PI:
+        return (y - TWO_PI) - math.pi
+    if -TWO_PI <= y < 0.0:
+        return (y + TWO_PI) - math.pi
+    return y % TWO_PI - math.pi
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _occluded(cx, cy, near, radius, c, s, inv_inc, shift, out):
+    """Whether every beam that may reach the circle (centre cx, cy from the sensor at distance
+    near + radius, beyond it) already has a hit nearer than `near`. One beam spacing of margin
+    each side covers the rounding of the circle's bearings."""
+    beams = out.shape[0]
+    centre = math.atan2(cy * c - cx * s, cx * c + cy * s)
+    half = math.asin(radius / (near + radius))
+    for wrap in (0.0, -TWO_PI, TWO_PI):
+        first = max(int(math.ceil((centre - half + wrap) * inv_inc + shift)) - 1, 0)
+        last = min(int(math.floor((centre + half + wrap) * inv_inc + shift)) + 1, beams - 1)
+        for i in range(first, last + 1):
+            if out[i] >= near:
+                return False
+    return True
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _cast(segments, end, bounds, circles, dirs, px, py, c, s, inv_inc, shift, tolerance,
+          max_range, out):  # fmt: skip
     """Lower `out` (initialised to max_range) to each beam's nearest wall hit from (px, py)."""
     beams = out.shape[0]
-    for k in range(start.shape[0]):
-        ax, ay = start[k, 0] - px, start[k, 1] - py  # segment start from the sensor
-        if ax * normal[k, 0] + ay * normal[k, 1] <= 0.0 or ax * ax + ay * ay >= reach2[k]:
-            continue  # road side away from the sensor, or out of range
-        j = end[k]
-        bx, by = start[j, 0] - px, start[j, 1] - py
-        # Bearings from the heading, computed from the vertex itself so that the two segments
-        # sharing a vertex see the same value there.
-        bearing_a = math.atan2(ay * c - ax * s, ax * c + ay * s)
-        bearing_b = math.atan2(by * c - bx * s, bx * c + by * s)
-        sweep = (bearing_b - bearing_a + math.pi) % TWO_PI - math.pi  # the short way, < pi
-        low = bearing_a if sweep >= 0.0 else bearing_a + sweep
-        high = low + abs(sweep)
-        # Beam t d meets segment a + w e at t = (a x e) / (d x e); d x e is taken in the sensor
-        # frame, where d is the beam's own (cos, sin). a x e does not depend on the frame.
-        ex, ey = bx - ax, by - ay
-        ex_s, ey_s = ex * c + ey * s, ey * c - ex * s
-        a_cross_e = ax * ey - ay * ex
-        # An arc across the back (bearing +-pi) continues on the other side: up to 3 pieces.
-        for wrap in (0.0, -TWO_PI, TWO_PI):
-            first = max(int(math.ceil((low + wrap) * inv_inc + (shift - tolerance))), 0)
-            last = min(int(math.floor((high + wrap) * inv_inc + (shift + tolerance))), beams - 1)
-            for i in range(first, last + 1):
-                t = a_cross_e / (cos_b[i] * ey_s - sin_b[i] * ex_s)  # inf / nan along the wall
-                if t > 0.0 and t < out[i]:
-                    out[i] = t
+    chunks = circles.shape[0]
+    near = np.empty(chunks)
+    for q in range(chunks):
+        near[q] = math.hypot(circles[q, 0] - px, circles[q, 1] - py) - circles[q, 2]
+    for q in np.argsort(near):
+        if near[q] >= max_range:
+            break  # this chunk and all after it lie beyond every beam's reach
+        cx, cy = circles[q, 0] - px, circles[q, 1] - py
+        if near[q] > 0.0 and _occluded(cx, cy, near[q], circles[q, 2], c, s, inv_inc, shift, out):
+            continue
+        shared, shared_bearing = -1, 0.0  # the last segment's end vertex and its bearing
+        for k in range(bounds[q], bounds[q + 1]):
+            ax, ay = segments[k, 0] - px, segments[k, 1] - py  # segment start from the sensor
+            if (
+                ax * segments[k, 2] + ay * segments[k, 3] <= 0.0
+                or ax * ax + ay * ay >= segments[k, 4]
+            ):
+                continue  # road side away from the sensor, or out of range
+            j = end[k]
+            bx, by = segments[j, 0] - px, segments[j, 1] - py
+            # Bearings from the heading, computed from the vertex itself so that the two
+            # segments sharing a vertex see the same value there (and the second reuses it).
+            if k == shared:
+                bearing_a = shared_bearing
+            else:
+                bearing_a = math.atan2(ay * c - ax * s, ax * c + ay * s)
+            bearing_b = math.atan2(by * c - bx * s, bx * c + by * s)
+            shared, shared_bearing = j, bearing_b
+            sweep = _wrap_pi(bearing_b - bearing_a)  # the short way, < pi
+            low = bearing_a if sweep >= 0.0 else bearing_a + sweep
+            high = low + abs(sweep)
+            # Beam t d meets segment a + w e at t = (a x e) / (d x e); d x e is taken in the
+            # sensor frame, where d is the beam's own (cos, sin). a x e does not depend on the
+            # frame.
+            ex, ey = bx - ax, by - ay
+            ex_s, ey_s = ex * c + ey * s, ey * c - ex * s
+            a_cross_e = ax * ey - ay * ex
+            # An arc across the back (bearing +-pi) continues on the other side: up to 3 pieces.
+            for wrap in (0.0, -TWO_PI, TWO_PI):
+                first = max(int(math.ceil((low + wrap) * inv_inc + (shift - tolerance))), 0)
+                last = min(int(math.floor((high + wrap) * inv_inc + (shift + tolerance))),
+                           beams - 1)  # fmt: skip
+                for i in range(first, last + 1):
+                    t = a_cross_e / (dirs[0, i] * ey_s - dirs[1, i] * ex_s)  # inf / nan along it
+                    if t > 0.0 and t < out[i]:
+                        out[i] = t

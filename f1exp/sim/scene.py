@@ -308,11 +308,24 @@ class WallScene:
     `footprint_collides(pose)` moves a box of the footprint to the pose and asks MuJoCo's collision
     detection whether it touches a wall box. The box hangs on a free joint that is never simulated:
     a mocap body would count as welded to the world, and MuJoCo skips world-vs-world pairs.
-    `rays` is the RayScene to build a RayCaster on.
+    `rays` is the RayScene to build a RayCaster on. With `contact_margin` (m) a 2-D test
+    (wall_proximity.py) answers first wherever every wall is farther than that from the
+    footprint, and MuJoCo only near a wall: the same answers, without MuJoCo's cost per check.
     """
 
-    def __init__(self, walls: Sequence[np.ndarray], spec: WallSpec, footprint: Footprint):
+    def __init__(
+        self,
+        walls: Sequence[np.ndarray],
+        spec: WallSpec,
+        footprint: Footprint,
+        contact_margin: float | None = None,
+    ):
         self.footprint = footprint
+        self.proximity = None
+        if contact_margin is not None:
+            from f1exp.sim.wall_proximity import WallProximity  # compiled: numba on demand
+
+            self.proximity = WallProximity(walls, spec.thickness, footprint, contact_margin)
         self.rays = RayScene(walls, spec)
         hz = 0.25 * spec.height  # half height: any box inside the wall's height band overlaps it
         body = (
@@ -331,6 +344,8 @@ class WallScene:
     def footprint_collides(self, pose: np.ndarray) -> bool:
         """Whether the footprint at pose [x, y, yaw] overlaps or touches any wall."""
         x, y, yaw = (float(v) for v in pose)
+        if self.proximity is not None and not self.proximity.near(x, y, yaw):
+            return False
         q = self._qpos
         self.data.qpos[q : q + 7] = (x, y, 0.0, math.cos(0.5 * yaw), 0.0, 0.0, math.sin(0.5 * yaw))
         mujoco.mj_kinematics(self.model, self.data)

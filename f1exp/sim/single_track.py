@@ -7,7 +7,7 @@ contacts) and the LiDAR from the same caster as sim=mujoco (f1exp.sim.lidar_cast
 the scene's ray model); only the car's motion differs. Per
 control period (`control_dt`) the held targets pass f1tenth_gym's steering delay and controllers
 (f1exp.sim.controllers) at every physics step of `dt`, and the ST model (f1exp.sim.dynamics)
-advances one RK4 step.
+advances one RK4 step: compiled as one call per control period (f1exp.sim.single_track_steps).
 
 Pose contract: the model's state is at the centre of gravity (CommonRoad's reference point),
 reported as base_link = rear-axle centre, lr behind it along the heading. (f1tenth_gym reports
@@ -32,6 +32,7 @@ from f1exp.sim.controllers import SpeedController, SteeringController, SteeringD
 from f1exp.sim.dynamics import SingleTrackModel
 from f1exp.sim.lidar_casters import build_caster
 from f1exp.sim.scene import WallScene, WallSpec
+from f1exp.sim.single_track_steps import advance
 from f1exp.sim.vehicle import VehicleParams
 
 TWO_PI = 2.0 * math.pi
@@ -66,6 +67,7 @@ class SingleTrackBackend(SimBackend):
         lidar_near_range: float | None,
         lidar_caster: str,
         walls: WallSpec | Mapping,
+        contact_margin: float,
     ) -> None:
         self.dt = float(dt)
         self.control_dt = float(control_dt)
@@ -87,8 +89,12 @@ class SingleTrackBackend(SimBackend):
             reverse=float(speed_gain["reverse"]),
         )
         self.delay = SteeringDelay(int(steer_delay_steps))
+        self._control = (self.steer_control.params, self.speed_control.params)
         spec = walls if isinstance(walls, WallSpec) else WallSpec(**walls)
-        self.scene = WallScene([track.left_wall, track.right_wall], spec, vehicle.footprint)
+        self.scene = WallScene(
+            [track.left_wall, track.right_wall], spec, vehicle.footprint, float(contact_margin)
+        )
+        self._walls = self.scene.proximity.arrays
         self.rays = build_caster(
             lidar_caster,
             [track.left_wall, track.right_wall],
@@ -101,6 +107,10 @@ class SingleTrackBackend(SimBackend):
         self._s = (0.0,) * 7
         self._collision = False
         self.reset(track.pose_at(0.0))
+        # Zero physics steps: compiles the loop now rather than in the first step (it is not
+        # cached, single_track_steps.py), with the argument types every step passes.
+        advance(self._s, 0.0, 0.0, 0, self.dt, self._lr, self.delay.ring, self.delay.head,
+                *self._control, self.model.params, self._walls)  # fmt: skip
 
     # -- SimBackend ----------------------------------------------------------------------------
     def set_vehicle(self, vehicle: VehicleParams) -> None:
@@ -127,17 +137,21 @@ class SingleTrackBackend(SimBackend):
 
     def step(self, steer: float, speed: float) -> CarState:
         steer, speed = float(steer), float(speed)
-        rk4, dt, lr = self.model.rk4, self.dt, self._lr
-        s = self._s
+        s, left = self._s, self._substeps
         self._collision = False
-        for _ in range(self._substeps):
-            target = self.delay(steer)
-            sv = self.steer_control(target, s[2])
-            a = self.speed_control(speed, s[3])
-            s = rk4(s, sv, a, dt)
+        lr, ring, head = self._lr, self.delay.ring, self.delay.head
+        while left:
+            # Compiled physics steps until the period ends or a wall comes near (then MuJoCo
+            # decides whether the footprint touches it: single_track_steps.py).
+            s, taken, near = advance(s, steer, speed, left, self.dt, lr, ring, head,
+                                     *self._control, self.model.params, self._walls)  # fmt: skip
+            left -= taken
+            if not near:
+                continue
             yaw = s[4]
-            pose = (s[0] - lr * math.cos(yaw), s[1] - lr * math.sin(yaw), yaw)
-            if self.scene.footprint_collides(pose):
+            if self.scene.footprint_collides(
+                (s[0] - lr * math.cos(yaw), s[1] - lr * math.sin(yaw), yaw)
+            ):
                 beta, _ = self.model.kinematic_slip_and_yaw_rate(s[2], 0.0)
                 s = (s[0], s[1], s[2], 0.0, yaw, 0.0, beta)
                 self._collision = True
@@ -147,7 +161,9 @@ class SingleTrackBackend(SimBackend):
         return self.state
 
     def scan(self) -> np.ndarray:
-        return self.rays.cast(self.pose)
+        x, y, _, _, yaw, _, _ = self._s
+        lr = self._lr  # the pose as `pose` gives it, without its array
+        return self.rays.cast((x - lr * math.cos(yaw), y - lr * math.sin(yaw), yaw))
 
     @property
     def pose(self) -> np.ndarray:

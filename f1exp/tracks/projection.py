@@ -2,9 +2,10 @@
 
 Two code paths give the same answer. Batches run vectorised over (points x segments): all
 segments, or a window of segments around a hint index. A single point (the env's every step)
-avoids numpy's per-call overhead where it can: a window search over contiguous slices of
-wrap-padded arrays, and a global search that prunes segments by a lower bound first (a point is
-at least |q - midpoint| - length/2 from a segment), then tests the few survivors exactly.
+avoids numpy's per-call overhead: the window search is compiled (window_search.py, over a
+contiguous slice of wrap-padded arrays), and the rare global search prunes segments by a lower
+bound first (a point is at least |q - midpoint| - length/2 from a segment), then tests the few
+survivors exactly.
 """
 
 from __future__ import annotations
@@ -71,15 +72,9 @@ class SegmentSearch:
     def point(self, x: float, y: float, hint: int | None) -> tuple[int, float, float]:
         """(segment, t, signed distance) for one point; hint: a segment index or None."""
         if hint is not None:
-            ax, ay, dx, dy, inv = self.padded[:, hint : hint + 2 * self.window + 1]
-            rx, ry = x - ax, y - ay
-            # min/max rather than np.clip: half the overhead on arrays this small.
-            t = np.minimum(np.maximum((rx * dx + ry * dy) * inv, 0.0), 1.0)
-            gx, gy = rx - t * dx, ry - t * dy
-            j = int(np.argmin(gx * gx + gy * gy))
+            j, t, gx, gy, cross = _nearest_in_window(self.padded, x, y, hint, self.window)
             if 0 < j < 2 * self.window:
-                k, tj = (hint + j - self.window) % self.n, float(t[j])
-                return k, tj, self._signed(x, y, k, tj)
+                return (hint + j - self.window) % self.n, t, _signed_length(gx, gy, cross)
         reach = np.hypot(self.mid[:, 0] - x, self.mid[:, 1] - y)
         cand = np.flatnonzero(reach - self.half_len <= reach.min())
         k, t = self._exact(x, y, cand)
@@ -88,5 +83,19 @@ class SegmentSearch:
     def _signed(self, x: float, y: float, k: int, t: float) -> float:
         (ax, ay), (dx, dy) = self.a[k], self.d[k]
         gx, gy = x - ax - t * dx, y - ay - t * dy
-        cross = dx * gy - dy * gx
-        return math.copysign(math.hypot(gx, gy), cross) if cross != 0.0 else 0.0
+        return _signed_length(gx, gy, dx * gy - dy * gx)
+
+
+def _signed_length(gx: float, gy: float, cross: float) -> float:
+    """|gap| signed by the side (cross > 0: left). Python's hypot, not the compiled one: the
+    two may differ in the last bit, and the lateral offset feeds rewards."""
+    return math.copysign(math.hypot(gx, gy), cross) if cross != 0.0 else 0.0
+
+
+def _nearest_in_window(*args):
+    """window_search.nearest_in_window, imported at the first call: numba's import takes about
+    a second, and `import f1exp` must stay quick. The stub then puts the kernel in its place."""
+    global _nearest_in_window
+    from f1exp.tracks.window_search import nearest_in_window as _nearest_in_window
+
+    return _nearest_in_window(*args)

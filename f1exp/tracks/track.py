@@ -151,13 +151,8 @@ class Track:
         """
         q = np.asarray(xy, dtype=np.float64)
         if q.shape == (2,) and np.ndim(hint) == 0:
-            s_list, seg_len = self._lists[0], self._lists[1]
-            k_hint = None
-            if hint is not None:
-                k_hint = bisect.bisect_right(s_list, float(hint) % self.length) - 1
-            k, t, lateral = self._search.point(float(q[0]), float(q[1]), k_hint)
-            s = (s_list[k] + t * seg_len[k]) % self.length
-            return s, lateral, self._heading_one(k, t)
+            x, y = q.tolist()
+            return self.project_point(x, y, hint)
         shape = q.shape[:-1]
         q = q.reshape(-1, 2)
         if hint is not None:
@@ -166,6 +161,17 @@ class Track:
         s = np.mod(self.s[k] + t * self._seg_len[k], self.length)
         heading = self._heading(k, t)
         return s.reshape(shape), lateral.reshape(shape), heading.reshape(shape)
+
+    def project_point(self, x: float, y: float, hint: float | None = None):
+        """`project` of one point (x, y) with an optional scalar hint: plain floats in and out,
+        the env's once-per-step path."""
+        s_list, seg_len = self._lists[0], self._lists[1]
+        k_hint = None
+        if hint is not None:
+            k_hint = bisect.bisect_right(s_list, float(hint) % self.length) - 1
+        k, t, lateral = self._search.point(x, y, k_hint)
+        s = (s_list[k] + t * seg_len[k]) % self.length
+        return s, lateral, self._heading_one(k, t)
 
     def pose_at(self, s: np.ndarray | float, lateral: np.ndarray | float = 0.0) -> np.ndarray:
         """[x, y, yaw] at arc length s, `lateral` metres left of the centerline, facing along it.
@@ -199,7 +205,7 @@ class Track:
         """Nominal (left, right) half-widths at arc length s, interpolated between vertices.
 
         A scalar s takes a plain-float path (the env asks once per step) and returns floats."""
-        if np.ndim(s) == 0:
+        if type(s) is float or np.ndim(s) == 0:  # the type test first: np.ndim costs more
             s_list, seg_len = self._lists[0], self._lists[1]
             s = float(s) % self.length
             k = min(max(bisect.bisect_right(s_list, s) - 1, 0), len(s_list) - 1)

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 
-@dataclass(frozen=True)
-class StepContext:
-    """What happened in one env step, in the track's frame."""
+class StepContext(NamedTuple):
+    """What happened in one env step, in the track's frame. (Immutable; a NamedTuple rather
+    than a frozen dataclass: built every step, at a third of the cost.)"""
 
     delta_progress: float  # lap fraction gained this step (wrap-safe, negative when backwards)
     track_length: float  # m
