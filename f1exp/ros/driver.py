@@ -93,6 +93,9 @@ class DriverNode:
         self._told_pose = False  # the wait for a first pose is logged once
         self.scans = 0
         self._forget()
+        # The observation's compiled kernels load at their first call (about a second): here,
+        # not at the first scan, which the car and the watchdog wait on.
+        self.observe(np.full(lidar.beams, lidar.max_range, dtype=np.float32))
 
         t, m = settings.topics, self.msgs
         self._publish = transport.publisher(t.drive, m.AckermannDriveStamped, settings.publish)
@@ -107,6 +110,19 @@ class DriverNode:
         self.steer = 0.0  # last commanded steering angle, rad
         self.prev_action = np.zeros(2, dtype=np.float32)
 
+    def observe(self, ranges: np.ndarray) -> dict:
+        """The env's observation of a matched scan and the car's state (build_observation)."""
+        return build_observation(
+            ranges,
+            self.speed,
+            self.steer,
+            self.prev_action,
+            max_range=self.lidar.max_range,
+            downsample=self.downsample,
+            speed_scale=self.speed_scale,
+            steer_max=self.actions.steer_max,
+        )
+
     # -- callbacks -----------------------------------------------------------------------------
 
     def on_scan(self, msg) -> None:
@@ -118,16 +134,7 @@ class DriverNode:
         if self.stopped:
             log.info("scans arriving: driving")
             self.stopped = False
-        obs = build_observation(
-            ranges,
-            self.speed,
-            self.steer,
-            self.prev_action,
-            max_range=self.lidar.max_range,
-            downsample=self.downsample,
-            speed_scale=self.speed_scale,
-            steer_max=self.actions.steer_max,
-        )
+        obs = self.observe(ranges)
         # The env's rule (ActionScaler.clean): non-finite components replaced, then clipped; the
         # command and the next observation's prev_action see the same clean action.
         if self.policy.uses_pose and self.pose is None:
