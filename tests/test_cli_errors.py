@@ -22,13 +22,17 @@ def one_line_error(done, *names):
     return lines[0]
 
 
+# Each case a Python process of its own: the fast set keeps one, the integration set the rest.
+INTEGRATION = pytest.mark.integration
+
+
 @pytest.mark.parametrize(
     ("override", "names"),
     [
         ("trainer.steps=abc", ["trainer.steps", "abc"]),
-        ("env.lidar.fov=abc", ["env.lidar.fov", "abc"]),
-        ("trainer.num_envs=0", ["trainer.num_envs", ">= 1"]),
-        ("track=csv", ["track.path"]),
+        pytest.param("env.lidar.fov=abc", ["env.lidar.fov", "abc"], marks=INTEGRATION),
+        pytest.param("trainer.num_envs=0", ["trainer.num_envs", ">= 1"], marks=INTEGRATION),
+        pytest.param("track=csv", ["track.path"], marks=INTEGRATION),
     ],
 )
 def test_bad_config_values_are_one_line_and_leave_no_run_folder(tmp_path, override, names):
@@ -38,6 +42,7 @@ def test_bad_config_values_are_one_line_and_leave_no_run_folder(tmp_path, overri
     assert not run_dir.exists()
 
 
+@pytest.mark.integration
 def test_a_bad_track_file_names_the_file_and_line(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("# x_m, y_m, w_tr_right_m, w_tr_left_m\n0, 0, 1, 1\n1, oops, 1, 1\n")
@@ -48,6 +53,7 @@ def test_a_bad_track_file_names_the_file_and_line(tmp_path):
     assert not run_dir.exists()
 
 
+@pytest.mark.integration
 def test_missing_and_corrupt_checkpoints(tmp_path):
     corrupt = tmp_path / "corrupt.pt"
     corrupt.write_bytes(b"PK\x03\x04 not really a zip")
@@ -59,6 +65,7 @@ def test_missing_and_corrupt_checkpoints(tmp_path):
         assert not run_dir.exists()
 
 
+@pytest.mark.integration
 def test_resume_of_a_missing_run_creates_nothing(tmp_path):
     missing = tmp_path / "runs" / "typo"
     done = run("f1exp.train", f"resume={missing}", cwd=tmp_path)
@@ -66,6 +73,7 @@ def test_resume_of_a_missing_run_creates_nothing(tmp_path):
     assert not (tmp_path / "runs").exists()
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("entry", ["f1exp.evaluate", "f1exp.leaderboard", "f1exp.ros.drive"])
 def test_eval_refuses_overrides_a_checkpoint_would_ignore(tmp_path, entry):
     ckpt = tmp_path / "agent.pt"
@@ -75,6 +83,7 @@ def test_eval_refuses_overrides_a_checkpoint_would_ignore(tmp_path, entry):
     one_line_error(done, "encoder=cnn_polar", "model=size12m", "agent.opt.lr=1")
 
 
+@pytest.mark.integration
 def test_the_debug_switch_shows_the_traceback(tmp_path):
     cmd = [sys.executable, "-m", "f1exp.train", "trainer.steps=abc", f"hydra.run.dir={tmp_path}"]
     env = {**__import__("os").environ, "F1EXP_DEBUG": "1"}

@@ -4,7 +4,10 @@ import json
 import subprocess
 import sys
 
+import pytest
 
+
+@pytest.mark.integration
 def test_ftg_evaluation_writes_results(tmp_path):
     run_dir = tmp_path / "eval"
     cmd = [
@@ -32,6 +35,7 @@ def test_ftg_evaluation_writes_results(tmp_path):
     assert (run_dir / ".hydra" / "config.yaml").exists()
 
 
+@pytest.mark.integration
 def test_bad_config_value_is_reported_with_its_key(tmp_path):
     cmd = [
         sys.executable,

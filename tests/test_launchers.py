@@ -1,6 +1,7 @@
 """Sweeps through Hydra's launcher and sweeper plugins, as real jobs: side by side (joblib),
 through submitit's local executor (the SLURM code path) with a requeue, as Ray tasks, and an
-Optuna search; a failing job leaves the others under every launcher."""
+Optuna search; a failing job leaves the others under every launcher. The sweeps are in the
+integration set (pytest -m integration); composing the search presets is in the fast one."""
 
 import importlib.util
 import json
@@ -46,6 +47,7 @@ def records(folder):
     return {p.parent.name: json.loads(p.read_text()) for p in folder.glob("*/run.json")}
 
 
+@pytest.mark.integration
 def test_joblib_runs_jobs_side_by_side_sharing_the_cores(tmp_path):
     done = multirun("f1exp.train", ["hydra/launcher=joblib", *SMOKE, "seed=0,1"], tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
@@ -63,6 +65,7 @@ def test_joblib_runs_jobs_side_by_side_sharing_the_cores(tmp_path):
     assert (tmp_path / "report.md").exists() and (tmp_path / "runs.csv").exists()
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("launcher", list(LAUNCHERS))
 def test_a_failing_job_leaves_the_others_and_the_report_marks_it(launcher, tmp_path):
     if launcher == "ray" and not HAS_RAY:
@@ -81,6 +84,7 @@ def test_a_failing_job_leaves_the_others_and_the_report_marks_it(launcher, tmp_p
     assert "| failed |" in report and "eval.objective must be one of" in report
 
 
+@pytest.mark.integration
 def test_submitit_local_job_checkpoints_on_sigusr2_is_requeued_and_resumes(tmp_path):
     job = ["experiments=smoke", "trainer.steps=200", "trainer.checkpoint_every=100",
            "trainer.train_ratio=16", "seed=0"]  # fmt: skip
@@ -116,6 +120,7 @@ def test_submitit_local_job_checkpoints_on_sigusr2_is_requeued_and_resumes(tmp_p
     assert "ignoring overrides" not in log  # the repeated sweep overrides are no news
 
 
+@pytest.mark.integration
 @pytest.mark.skipif(not HAS_RAY, reason="Ray is an extra: uv sync --extra ray")
 def test_ray_runs_training_jobs_as_tasks(tmp_path):
     done = multirun("f1exp.train", ["hydra/launcher=ray", *SMOKE, "seed=0,1"], tmp_path)
@@ -127,6 +132,7 @@ def test_ray_runs_training_jobs_as_tasks(tmp_path):
         assert "torch threads: 1" in log.read_text()
 
 
+@pytest.mark.integration
 def test_optuna_search_records_every_trial_and_goes_on_after_a_failed_one(tmp_path):
     # two speeds x two lap counts, laps=0 invalid; the seeded sampler draws the same trials
     # every run (optuna's GridSampler cannot take a failed last trial in the plugin 1.3.0)

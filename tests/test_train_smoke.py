@@ -1,4 +1,7 @@
-"""The trainer end to end in real subprocesses: TensorBoard tags, checkpoint, resume, SIGKILL."""
+"""The trainer end to end in real subprocesses: TensorBoard tags, checkpoint, resume, signals.
+
+The fast set keeps one smoke run and the checks that read it; every further run (evaluations,
+the resume, other encoders, signals) is in the integration set (pytest -m integration)."""
 
 import os
 import shutil
@@ -34,6 +37,9 @@ def train_cmd(run_dir, *overrides):
         "f1exp.train",
         "experiments=smoke",
         f"hydra.run.dir={run_dir}",
+        # One thread: two OpenMP threads on a busy 2-core machine wait for each other at every
+        # small op (runs 2x to 10x slower); alone they gain nothing here (26-29 s vs 25 s).
+        "trainer.torch_threads=1",
         *overrides,
     ]
 
@@ -45,8 +51,7 @@ def scalars(run_dir):
 
 
 def run(cmd, timeout=600):
-    env = {**os.environ, "OMP_NUM_THREADS": "2"}
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     assert done.returncode == 0, done.stderr[-4000:]
     return done
 
@@ -54,7 +59,9 @@ def run(cmd, timeout=600):
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
     run_dir = tmp_path_factory.mktemp("smoke")
-    run(train_cmd(run_dir))
+    # 75 updates rather than the preset's 300: every part of the trainer runs, in a third of
+    # the time (the checks need updates, not learning).
+    run(train_cmd(run_dir, "trainer.train_ratio=16"))
     return run_dir
 
 
@@ -69,6 +76,7 @@ def test_smoke_writes_required_tensorboard_tags_and_checkpoint(smoke_run):
     assert (smoke_run / "checkpoint.pt").stat().st_size > 0
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize(
     "overrides",
     [
@@ -92,6 +100,7 @@ def test_short_smoke_runs_per_image_encoder_and_with_workers(overrides, tmp_path
     assert (tmp_path / "checkpoint.pt").stat().st_size > 0
 
 
+@pytest.mark.integration
 def test_randomised_episodes_log_their_domain(tmp_path):
     """randomize=generalist: every finished episode logs its draw as domain/<parameter>, and
     periodic evaluation on a held-out generator seed (NAME@SEED) runs the nominal car."""
@@ -110,30 +119,38 @@ def test_randomised_episodes_log_their_domain(tmp_path):
     assert {"eval_generator@2147483648/progress", "eval_all/progress"} <= tags
 
 
-def test_trained_agent_evaluates_and_refuses_other_observations(smoke_run, tmp_path):
+EVALUATE = [sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke"]
+
+
+@pytest.fixture(scope="module")
+def evaluated(smoke_run, tmp_path_factory):
+    """f1exp-eval of the smoke run's checkpoint on the CPU: (its checkpoint, its results)."""
     import json
 
-    base = [sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke"]
-    ckpt = f"checkpoint={smoke_run / 'checkpoint.pt'}"
-    run([*base, ckpt, "eval.episodes=1", f"hydra.run.dir={tmp_path / 'ok'}"])
-    results = json.loads((tmp_path / "ok" / "results.json").read_text())
+    out = tmp_path_factory.mktemp("evaluated")
+    path = smoke_run / "checkpoint.pt"
+    run([*EVALUATE, f"checkpoint={path}", "eval.episodes=1", "device=cpu",
+         f"hydra.run.dir={out}"])  # fmt: skip
+    return path, json.loads((out / "results.json").read_text())
+
+
+@pytest.mark.integration
+def test_trained_agent_evaluates_and_refuses_other_observations(evaluated, tmp_path):
+    path, results = evaluated
     assert len(results["episodes"]) == 1 and results["episodes"][0]["steps"] > 0
-    bad = [*base, ckpt, "env.lidar.downsample=20", f"hydra.run.dir={tmp_path / 'bad'}"]
+    bad = [*EVALUATE, f"checkpoint={path}", "env.lidar.downsample=20", f"hydra.run.dir={tmp_path}"]
     done = subprocess.run(bad, capture_output=True, text=True, timeout=300)
     assert done.returncode != 0 and "env.lidar.downsample" in done.stderr
 
 
-def test_evaluation_records_its_provenance_and_honours_the_device(smoke_run, tmp_path):
+@pytest.mark.integration
+def test_evaluation_records_its_provenance_and_honours_the_device(evaluated, tmp_path):
     import hashlib
-    import json
 
     import torch
 
-    path = smoke_run / "checkpoint.pt"
-    base = [sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke"]
-    base += [f"checkpoint={path}", "eval.episodes=1", "eval.render_png=false"]
-    run([*base, "device=cpu", f"hydra.run.dir={tmp_path / 'ok'}"])
-    record = json.loads((tmp_path / "ok" / "results.json").read_text())["provenance"]
+    path, results = evaluated
+    record = results["provenance"]
     assert record["agent"] == "dreamer" and record["device"] == "cpu"
     assert record["checkpoint"]["path"] == str(path.resolve())
     assert record["checkpoint"]["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
@@ -143,12 +160,13 @@ def test_evaluation_records_its_provenance_and_honours_the_device(smoke_run, tmp
     assert record["config"]["model"] == saved["model"]  # the agent's own, as evaluated
     assert record["config"]["eval"]["episodes"] == 1
     if not torch.cuda.is_available():  # device=cuda is passed on, not ignored: it fails here
-        done = subprocess.run([*base, "device=cuda", f"hydra.run.dir={tmp_path / 'gpu'}"],
+        gpu = [*EVALUATE, f"checkpoint={path}", "eval.episodes=1", "device=cuda"]
+        done = subprocess.run([*gpu, f"hydra.run.dir={tmp_path}"],
                               capture_output=True, text=True, timeout=300)  # fmt: skip
         assert done.returncode == 2 and "CUDA" in done.stderr
 
 
-def test_the_best_evaluation_is_kept_and_drives(smoke_run, tmp_path):
+def test_the_best_evaluation_is_kept(smoke_run):
     import torch
 
     best = torch.load(smoke_run / "best.pt", weights_only=True)
@@ -156,22 +174,29 @@ def test_the_best_evaluation_is_kept_and_drives(smoke_run, tmp_path):
     assert best["counters"]["seconds"] > 0  # its own training time, taken when it was saved
     evals = [e.value for e in scalars(smoke_run).Scalars("eval/progress")]
     assert best["evaluation"]["mean_progress"] == pytest.approx(max(evals), rel=1e-6)
-    run([sys.executable, "-m", "f1exp.evaluate", "agent=dreamer", "experiments=smoke",
-         f"checkpoint={smoke_run / 'best.pt'}", "eval.episodes=1", "eval.render_png=false",
-         f"hydra.run.dir={tmp_path}"])  # fmt: skip
+
+
+@pytest.mark.integration
+def test_the_best_evaluation_drives(smoke_run, tmp_path):
+    run([*EVALUATE, f"checkpoint={smoke_run / 'best.pt'}", "eval.episodes=1",
+         "eval.render_png=false", f"hydra.run.dir={tmp_path}"])  # fmt: skip
     assert (tmp_path / "results.json").exists()
 
 
-def test_resume_continues_step_counter_and_curves(smoke_run):
-    record = (smoke_run / ".hydra" / "config.yaml").read_text()
-    before = max(e.step for e in scalars(smoke_run).Scalars("perf/env_steps_per_s"))
-    evals_before = [e.step for e in scalars(smoke_run).Scalars("eval/progress")]
-    done = run([sys.executable, "-m", "f1exp.train", f"resume={smoke_run}", "trainer.steps=600",
-                "trainer.torch_threads=1", "seed=5"])  # fmt: skip
+@pytest.mark.integration
+def test_resume_continues_step_counter_and_curves(smoke_run, tmp_path):
+    run_dir = tmp_path / "run"  # a copy: the other tests read the smoke run as it was trained
+    shutil.copytree(smoke_run, run_dir)
+    record = (run_dir / ".hydra" / "config.yaml").read_text()
+    before = max(e.step for e in scalars(run_dir).Scalars("perf/env_steps_per_s"))
+    evals_before = [e.step for e in scalars(run_dir).Scalars("eval/progress")]
+    done = run([sys.executable, "-m", "f1exp.train", f"resume={run_dir}", "trainer.steps=600",
+                "trainer.torch_threads=2", "seed=5"])  # fmt: skip
     log = done.stdout + done.stderr
-    # The machine's settings apply to the resumed run; the run's own ones stay (seed)
-    assert "torch threads: 1" in log and "ignoring overrides ['seed=5']" in log, log[-3000:]
-    acc = scalars(smoke_run)
+    # The machine's settings apply to the resumed run (the run's own: 1 thread); the run's own
+    # ones stay (seed)
+    assert "torch threads: 2" in log and "ignoring overrides ['seed=5']" in log, log[-3000:]
+    acc = scalars(run_dir)
     steps = [e.step for e in acc.Scalars("perf/env_steps_per_s")]
     assert max(steps) > before and max(steps) <= 600
     assert len(steps) == len(set(steps))  # no step logged twice: the curve continues
@@ -179,8 +204,8 @@ def test_resume_continues_step_counter_and_curves(smoke_run):
     evals = [e.step for e in acc.Scalars("eval/progress")]
     assert evals[: len(evals_before)] == evals_before and max(evals) == 600
     # The run's own record is untouched; the resume records its overrides beside it.
-    assert (smoke_run / ".hydra" / "config.yaml").read_text() == record
-    resumes = list((smoke_run / ".hydra").glob("resumed_*/overrides.yaml"))
+    assert (run_dir / ".hydra" / "config.yaml").read_text() == record
+    resumes = list((run_dir / ".hydra").glob("resumed_*/overrides.yaml"))
     assert len(resumes) == 1 and "trainer.steps=600" in resumes[0].read_text()
 
 
@@ -196,6 +221,7 @@ def wait_for_checkpoint(run_dir, proc, timeout=300):
 UV = os.environ.get("UV") or shutil.which("uv")  # `uv run` tells its children where it is
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize(
     ("signum", "under_uv"),
     [(signal.SIGTERM, False), (signal.SIGINT, False), (signal.SIGINT, True)],
@@ -240,6 +266,7 @@ def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum, under_uv
     assert "hparam/mean_progress" in scalars(run_dir).Tags()["scalars"]
 
 
+@pytest.mark.integration
 def test_the_weights_export_keeps_the_agent_and_drops_the_run(smoke_run, tmp_path):
     import torch
 

@@ -111,6 +111,7 @@ def test_a_raising_worker_is_named_with_its_exception(cfg):
     assert envs.closed
 
 
+@pytest.mark.integration  # SIGKILLs a worker process
 def test_a_killed_worker_raises_within_seconds(cfg):
     envs = workers(cfg)
     envs.reset(seed=0)
@@ -122,6 +123,7 @@ def test_a_killed_worker_raises_within_seconds(cfg):
     assert envs.closed
 
 
+@pytest.mark.integration  # waits out its 5 s timeout
 def test_a_hanging_worker_times_out(cfg):
     # 5 s: room for a worker's reset on a loaded machine; the hung one never answers
     envs = workers(cfg, timeout=5.0, hang_at=1)

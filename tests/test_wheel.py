@@ -22,6 +22,7 @@ def test_every_preset_ships_in_the_wheel():
     assert {"conf", "sweeps"} <= set(shipped)
 
 
+@pytest.mark.integration
 @pytest.mark.skipif(UV is None, reason="uv is not on PATH (it builds the wheel and the venv)")
 def test_installed_wheel_evaluates_from_outside_the_checkout(tmp_path):
     def run(*cmd, cwd=tmp_path):

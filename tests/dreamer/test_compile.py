@@ -3,9 +3,11 @@ compiled update computes what the eager one does (same losses, same new weights)
 
 import pytest
 import torch
-import torch._inductor.config as inductor_config
 
 from f1exp.dreamer import build_agent
+
+# The compiling tests are in the integration set; inductor is imported by them alone (seconds
+# of every collection otherwise).
 
 
 def make_agent(space, helpers, **overrides):
@@ -19,6 +21,8 @@ def test_compiled_update_matches_the_eager_one(space, helpers, compile_mlps):
     settings = dict(compute_dtype="float32", imag_last=4, compile_mlps=compile_mlps)
     eager = make_agent(space, helpers, compile="false", **settings)
     compiled = make_agent(space, helpers, compile="true", compile_after=1, **settings)
+    import torch._inductor.config as inductor_config
+
     batches = [helpers.random_batch(space, B=3, T=8, seed=s) for s in range(3)]
     # fallback_random: the compiled sampler draws the same numbers as eager (inductor's own
     # generator would otherwise give other, equally valid, samples)
@@ -42,7 +46,10 @@ def test_negative_compile_after_names_the_key(space, helpers):
         make_agent(space, helpers, compile_after=-1)
 
 
+@pytest.mark.integration  # dynamo traces the whole update before the compiler is called
 def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog):
+    import torch._inductor.config as inductor_config
+
     agent = make_agent(space, helpers, compile="true", compile_after=0, imag_last=4)
     batch = helpers.random_batch(space, B=3, T=8)
     no_compiler = {"cpp.cxx": ("f1exp-no-such-compiler",), "fx_graph_cache": False}
@@ -59,6 +66,8 @@ def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog):
 def test_compiled_bfloat16_world_model_update_matches_the_eager_one(space, helpers):
     """agent.compute_world_model: the filter on weights cast once (torch.func.functional_call)
     compiles, and its world-model loss agrees with eager's to bfloat16 precision."""
+    import torch._inductor.config as inductor_config
+
     settings = dict(compute_dtype="bfloat16", compute_world_model="true", imag_last=4)
     eager = make_agent(space, helpers, compile="false", **settings)
     compiled = make_agent(space, helpers, compile="true", compile_after=0, **settings)

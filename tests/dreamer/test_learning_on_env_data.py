@@ -1,6 +1,7 @@
 """A real learning signal: the world-model loss falls on a fixed batch of recorded env data."""
 
 import numpy as np
+import pytest
 import torch
 
 from f1exp.agents.build import make_policy, policy_context
@@ -8,6 +9,8 @@ from f1exp.config import compose
 from f1exp.dreamer import Replay, build_agent
 from f1exp.envs.vector import make_vector_env
 from f1exp.training.collector import Collector
+
+pytestmark = pytest.mark.integration  # a short training: 300 env steps recorded, 40 updates
 
 
 def test_world_model_loss_falls_on_recorded_driving():

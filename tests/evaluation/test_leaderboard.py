@@ -72,6 +72,7 @@ def ring(folder, name, radius, speed, points=150):
     return 2 * np.pi * r / speed  # its lap time, near enough (150 chords)
 
 
+@pytest.mark.integration
 def test_leaderboard_end_to_end(tmp_path):
     folder = tmp_path / "circuits"
     folder.mkdir()
@@ -107,6 +108,7 @@ def test_leaderboard_end_to_end(tmp_path):
     assert len(results["circuits"][0]["episodes"]) == 1
 
 
+@pytest.mark.integration
 def test_unknown_circuit_is_one_line_naming_the_circuits(tmp_path):
     folder = tmp_path / "circuits"
     folder.mkdir()

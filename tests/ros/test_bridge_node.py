@@ -14,6 +14,8 @@ import sys
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.integration  # node processes talking over DDS
+
 SIM = ["track=oval", "sim=single_track"]
 FTG = ["agent=ftg"]  # laps the oval in the env: 1.22-1.23 laps in 25 s over 8 seeds
 RATE = 2.0  # sim seconds per wall second: 25 s of driving in 12.5 s

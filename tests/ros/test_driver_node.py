@@ -15,6 +15,8 @@ import sys
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.integration  # node processes talking over DDS
+
 TIMEOUT = 0.1  # ros.driver.watchdog_timeout, s
 PERIOD = 0.01  # ros.driver.watchdog_period, s
 SCAN_DT = 0.025  # s between scans (40 Hz)

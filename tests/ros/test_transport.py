@@ -89,7 +89,13 @@ def test_built_ackermann_msgs_serialise_like_the_dds_types(rclpy_transport_ready
     r = RclpyTransport.msgs
     for build in (drive, clock):
         wire = serialize_message(build(r))
-        assert wire == build(dds_msgs).serialize(use_version_2=False)
+        ours = build(dds_msgs).serialize(use_version_2=False)
+        # CDR leaves alignment padding undefined and rclpy's Fast CDR does not clear it (the 2
+        # bytes after the frame id hold whatever was in memory): the same length, and each side
+        # reads the other's bytes as the message sent.
+        assert len(wire) == len(ours)
+        assert deserialize_message(ours, type(build(r))) == build(r)
+        assert type(build(dds_msgs)).deserialize(wire) == build(dds_msgs)
         assert deserialize_message(wire, type(build(r))) == build(r)
 
 

@@ -104,6 +104,7 @@ def test_a_continued_run_keeps_what_it_was_started_as(tmp_path):
         run_record.finish(tmp_path, "done")
 
 
+@pytest.mark.integration
 def test_the_command_prints_the_table_and_names_a_bad_folder(sweep, tmp_path):
     cmd = [sys.executable, "-m", "f1exp.report", str(sweep), "--group", "encoder",
            "--out", str(tmp_path / "r"), "--resamples", "200"]  # fmt: skip
