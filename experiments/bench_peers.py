@@ -145,8 +145,9 @@ class Sheeprl(Driver):
 
 
 def precision_of(agent) -> str:
-    """What our agent computes its imagination in, as the table labels it."""
-    return "bf16" if "bfloat16" in str(agent.compute_dtype) else "f32"
+    """What our agent computes its imagination in, as the table labels it (auto decided here,
+    as the trainer does at start)."""
+    return "bf16" if agent.resolve_compute().dtype == "bfloat16" else "f32"
 
 
 def main() -> None:
