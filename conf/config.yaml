@@ -28,6 +28,9 @@ device: auto
 checkpoint: null
 # a run directory to continue training from (f1exp-train resume=RUN_DIR)
 resume: null
+# a checkpoint whose weights start a new run (fine-tuning): its own run folder and record, a
+# fresh replay and optimiser (f1exp-train init_from=RUN/best.pt)
+init_from: null
 
 hydra:
   searchpath:

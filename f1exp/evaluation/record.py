@@ -69,10 +69,12 @@ def objective(summary: Mapping, kind: str, time_limit: float) -> float:
 
 
 def better(a: Mapping, b: Mapping | None) -> bool:
-    """Whether evaluation summary `a` beats `b`: more progress, then faster laps."""
+    """Whether evaluation summary `a` beats `b`: more clean laps, then faster laps, then more
+    progress. Laps first, not progress: two runs that finish every lap differ in progress only
+    by how far past the line the last step went, which must not outrank a faster lap."""
     if b is None:
         return True
-    key = lambda s: (s["mean_progress"], -(s["mean_lap_time"] or float("inf")))  # noqa: E731
+    key = lambda s: (s["mean_laps"], -(s["mean_lap_time"] or float("inf")), s["mean_progress"])  # noqa: E731
     return key(a) > key(b)
 
 

@@ -9,7 +9,17 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from f1exp.dreamer.checkpoint import load_checkpoint, save_checkpoint
+from f1exp.dreamer.checkpoint import (
+    CheckpointError,
+    check_compatible,
+    load_checkpoint,
+    save_checkpoint,
+)
+
+# What a checkpoint's weights assume of the env: a run started from them (init_from) must see
+# the same observations and act on the same actions.
+CONTRACT_KEYS = ("lidar.beams", "lidar.fov", "lidar.max_range", "lidar.downsample")
+CONTRACT_KEYS += ("action", "speed_scale")
 
 
 @dataclass
@@ -68,3 +78,28 @@ def restore_run(payload: dict, agent, replay, ratio) -> Counters:
         **{k: saved[k] for k in ("step", "updates", "episodes")},
         seconds=float(saved.get("seconds", 0.0)),  # older checkpoints did not count it
     )
+
+
+def init_weights(path: Path, cfg: DictConfig, agent) -> dict:
+    """Start a new run from the weights of `path` (init_from=CHECKPOINT: fine-tuning, or a run
+    whose replay was lost): the modules are loaded; the optimiser, the update counter and the
+    replay start fresh. Refused, naming the key, when the checkpoint was trained on other
+    observations or actions. Returns what the run records of its origin."""
+    payload = load_checkpoint(Path(path))
+    saved = OmegaConf.create(payload["config"])
+    check_compatible(saved.env, cfg.env, Path(path), keys=CONTRACT_KEYS, prefix="env.")
+    weights = {k: v for k, v in payload["agent"].items() if k != "optimizer"}
+    weights.update(updates=0, nonfinite_skips=0)  # a new run counts its own updates
+    try:
+        agent.load_state_dict(weights)
+    except (RuntimeError, KeyError) as e:  # another model size or encoder
+        raise CheckpointError(
+            f"init_from={path}: its weights do not fit this agent (was it trained with other "
+            f"model= / encoder= settings?): {e}"
+        ) from e
+    counters = payload.get("counters", {})
+    return {
+        "path": str(Path(path).resolve()),
+        "env_steps": int(counters.get("step", 0)),
+        "updates": int(counters.get("updates", 0)),
+    }

@@ -73,7 +73,13 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     from f1exp.dreamer import Ratio, Replay, build_agent, param_summary
     from f1exp.envs.vector import make_vector_env
     from f1exp.evaluation.record import better
-    from f1exp.training.checkpoint import Counters, restore_run, save_best, save_run
+    from f1exp.training.checkpoint import (
+        Counters,
+        init_weights,
+        restore_run,
+        save_best,
+        save_run,
+    )
     from f1exp.training.collector import Collector
     from f1exp.training.periodic_eval import PeriodicEvaluator
     from f1exp.training.schedule import Every, EveryMinutes
@@ -96,10 +102,19 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     log.info(param_summary(agent))
 
     counters = Counters()
+    origin = None  # init_from: the weights this run started from
     if saved is not None:
         counters = restore_run(saved, agent, replay, ratio)
         log.info(
             "resumed %s at env step %d (%d updates)", cfg.resume, counters.step, counters.updates
+        )
+    elif cfg.init_from is not None:
+        origin = init_weights(Path(cfg.init_from), cfg, agent)
+        log.info(
+            "initialised from %s (trained %d env steps, %d updates); replay and optimiser fresh",
+            origin["path"],
+            origin["env_steps"],
+            origin["updates"],
         )
     compute = agent.resolve_compute()  # agent.compute_dtype: auto probes here (logged)
 
@@ -212,6 +227,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         "first_lap_step": first_lap_step,
         **final,
         "compute": compute.state(),  # run.json: what auto chose, and the probe's figures
+        **({"init_from": origin} if origin else {}),
     }
 
 

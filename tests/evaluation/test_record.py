@@ -37,3 +37,7 @@ def test_summaries_objectives_and_the_better_evaluation():
     assert better(lapped, None) and better(lapped, crashed) and not better(crashed, lapped)
     faster = {**lapped, "mean_lap_time": 19.0}
     assert better(faster, lapped) and not better(lapped, faster)
+    overshot = {**lapped, "mean_progress": 1.0004}  # slower, but a step further past the line
+    assert better(faster, overshot) and not better(overshot, faster)
+    further = {**crashed, "mean_progress": 0.5}  # no lap either way: progress decides
+    assert better(further, crashed) and not better(crashed, further)

@@ -1,0 +1,31 @@
+# @package _global_
+# A specialist (f1exp-train experiments=specialist): the shipped generalist fine-tuned on one
+# real circuit (track.name, Spielberg by default) from LiDAR alone: no map and no raceline in its
+# observation. It starts from the generalist's weights (init_from) with a fresh replay, drives
+# with the generalist's observation and action contract (8 m/s envelope, speed scale 8), and is
+# selected on laps of the circuit it trains on (a specialist is judged where it races).
+defaults:
+  - override /track: circuit
+  - override /sim: single_track
+  - override /reward: distance
+  - override /model: cpu
+
+init_from: ${f1exp_repo:}/experiments/results/generalist/agent.pt
+track:
+  name: Spielberg
+env:
+  action:
+    v_max: 8.0           # m/s at a1 = +1: the generalist's envelope (its weights assume it)
+  speed_scale: 8.0       # m/s: observation speed = speed / speed_scale
+  time_limit: 60.0       # s per training episode: more than a lap at the generalist's pace
+trainer:
+  steps: 150000
+  prefill_steps: 0       # the generalist drives from the first step: no slow prefill laps
+  eval_every: 5000
+  checkpoint_every: 5000
+  eval:
+    tracks: [train]
+    episodes: 3          # seeds seed..seed+2: the lap must be clean on each
+    laps: 1
+eval:
+  time_limit: 150.0      # s: two laps at the generalist's pace
