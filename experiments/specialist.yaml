@@ -21,6 +21,14 @@ env:
 trainer:
   steps: 150000
   prefill_steps: 0       # the generalist drives from the first step: no slow prefill laps
+  # The first update waits for 20 k steps of the generalist's own driving: on a replay of a
+  # few laps the world model overfits within tens of updates and the actor, trained in its
+  # imagination, forgets how to drive (tried: collapsed after ~60 updates at train_after 2000)
+  train_after: 20000
+agent:
+  opt:
+    lr: 4.0e-5           # the reference's rate: fine-tuning moves trained weights, gently
+    warmup: 1000         # updates (the reference's warm-up)
   eval_every: 5000
   checkpoint_every: 5000
   eval:

@@ -86,3 +86,29 @@ def test_reward_distance_in_the_env_is_the_metres_driven_along_the_straight(stra
         assert info["reward_terms"]["progress"] == pytest.approx(1.25 * (x1 - x0), abs=1e-9)
         x0 = x1
     assert x0 > 1.0
+
+
+def test_a_crash_priced_in_laps():
+    """Spielberg's 341 m lap at 1.25 per metre pays 426.25: half a lap's crash costs 213.125,
+    21 x the fixed penalty of 10."""
+    from f1exp.envs.rewards import LapCollisionPenalty
+
+    crash = LapCollisionPenalty(1.0, lap_share=0.5, per_metre=1.25)
+    assert crash(ctx(track_length=341.0)) == 0.0
+    assert crash(ctx(track_length=341.0, collision=True)) == pytest.approx(-213.125)
+    assert crash(ctx(track_length=682.0, collision=True)) == pytest.approx(-426.25)
+
+
+def test_the_lap_crash_preset_composes_to_the_lap_penalty():
+    from hydra.utils import instantiate
+
+    from f1exp.config import compose
+    from f1exp.envs.rewards import LapCollisionPenalty
+
+    cfg = compose(["reward=distance_lap_crash"])
+    reward = Reward({name: instantiate(term) for name, term in cfg.reward.terms.items()})
+    assert "collision" not in reward.terms  # null: off
+    crash = reward.terms["crash"]
+    assert isinstance(crash, LapCollisionPenalty) and crash.per_metre == 1.25
+    total, parts = reward(ctx(track_length=400.0, collision=True, delta_progress=0.0))
+    assert parts["crash"] == pytest.approx(-0.5 * 400.0 * 1.25)

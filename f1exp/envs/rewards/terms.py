@@ -67,6 +67,25 @@ class CollisionPenalty(RewardTerm):
         return -self.penalty if ctx.collision else 0.0
 
 
+class LapCollisionPenalty(RewardTerm):
+    """-(the distance reward of `lap_share` of this track's lap) on a step that ends touching a
+    wall: a crash priced in laps, not in a fixed number.
+
+    With CollisionPenalty's fixed 10 a crash costs about 8 m of DistanceReward (about 1 s of
+    driving) plus the discounted future the episode loses; a lap is 250-550 m. A policy 10 %
+    faster that crashes on a third of its laps then earns more than a safe one. Priced at
+    `lap_share` of a lap (x `per_metre`, the distance term's weight, so both are in the same
+    unit), a crash costs what it costs in a race: the lap.
+    """
+
+    def __init__(self, weight: float, lap_share: float, per_metre: float) -> None:
+        super().__init__(weight)
+        self.lap_share, self.per_metre = lap_share, per_metre
+
+    def __call__(self, ctx: StepContext) -> float:
+        return -self.lap_share * ctx.track_length * self.per_metre if ctx.collision else 0.0
+
+
 class TrackSpeedReward(RewardTerm):
     """Metres gained along the centerline: speed projected on the track direction, times dt."""
 

@@ -8,7 +8,9 @@ from f1exp.envs.rewards.terms import RewardTerm, StepContext
 
 
 class Reward:
-    def __init__(self, terms: Mapping[str, RewardTerm]) -> None:
+    def __init__(self, terms: Mapping[str, RewardTerm | None]) -> None:
+        # a term set to null is off (reward.terms.action_rate=null, or a preset replacing one)
+        terms = {name: term for name, term in terms.items() if term is not None}
         if not terms:
             raise ValueError("reward.terms is empty: configure at least one reward term")
         for name, term in terms.items():
