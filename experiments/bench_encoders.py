@@ -67,14 +67,14 @@ def measure(name: str, args: argparse.Namespace, torch, act_space) -> tuple:
     """One encoder's row: name, token width, encoder and agent parameters, timings."""
     from f1exp.config import compose
     from f1exp.dreamer import build_agent
-    from f1exp.sensors.observation import observation_space
+    from f1exp.sensors.observation import ObservationContract
 
     B, T = args.batch, args.length
     overrides = [f"encoder={name}", f"model={args.model}", *args.set]
     if name != "mlp":
         overrides.append(f"encoder/decoder={args.decoder}")
     cfg = compose(overrides)
-    space = observation_space(int(cfg.env.lidar.beams), int(cfg.env.lidar.downsample))
+    space = ObservationContract.from_env(cfg.env).observation_space()
     batch = random_batch(space, B, T)
     torch.manual_seed(0)
     agent = build_agent(cfg, space, act_space, "cpu")

@@ -62,10 +62,10 @@ def dreamer_checkpoint(folder: Path, overrides: list[str]) -> Path:
     from f1exp.config import compose
     from f1exp.dreamer import build_agent
     from f1exp.dreamer.checkpoint import save_checkpoint
-    from f1exp.sensors.observation import observation_space
+    from f1exp.sensors.observation import ObservationContract
 
     cfg = compose(["agent=dreamer", *overrides])
-    space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+    space = ObservationContract.from_env(cfg.env).observation_space()
     agent = build_agent(cfg, space, gym.spaces.Box(-1, 1, (2,), np.float32), torch.device("cpu"))
     path = folder / "untrained.pt"
     config = OmegaConf.to_container(cfg, resolve=True)

@@ -53,28 +53,26 @@ def policies(overrides: list[str], folder: Path) -> dict:
 
     from f1exp.agents.build import build_policy
     from f1exp.config import compose
-    from f1exp.sensors.observation import observation_space
+    from f1exp.sensors.observation import ObservationContract
 
     torch.set_num_threads(1)  # ros.driver.torch_threads
     checkpoint = dreamer_checkpoint(folder, overrides)
     out = {}
     for agent in ("ftg", "dreamer"):
         cfg = compose([f"agent={agent}", f"checkpoint={checkpoint}", *overrides])
-        space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+        space = ObservationContract.from_env(cfg.env).observation_space()
         out[agent] = (build_policy(cfg, space, "cpu"), cfg.env)
     return out
 
 
 def measure(policy, env, wait, calls: int, rng) -> np.ndarray:
-    from f1exp.sensors.observation import build_observation
+    from f1exp.sensors.observation import ObservationContract
+
+    contract = ObservationContract.from_env(env)
 
     def observation():
-        scan = rng.uniform(0.5, 10.0, int(env.lidar.beams))
-        return build_observation(
-            scan, 2.0, 0.1, np.zeros(2, np.float32), max_range=float(env.lidar.max_range),
-            downsample=int(env.lidar.downsample), speed_scale=float(env.speed_scale),
-            steer_max=0.4189,
-        )  # fmt: skip
+        scan = rng.uniform(0.5, 10.0, contract.scan.beams)
+        return contract.observe(scan, 2.0, 0.1, np.zeros(2, np.float32))
 
     times = []
     policy.reset()

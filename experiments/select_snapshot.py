@@ -32,14 +32,14 @@ def score(path: Path, seeds: list[int]) -> dict:
     from f1exp.agents.build import policy_context
     from f1exp.dreamer.checkpoint import load_checkpoint
     from f1exp.dreamer.policy import DreamerPolicy
-    from f1exp.sensors.observation import observation_space
+    from f1exp.sensors.observation import ObservationContract
     from f1exp.training.periodic_eval import PeriodicEvaluator
 
     payload = load_checkpoint(path)
     cfg = OmegaConf.create(payload["config"])
     cfg.trainer.eval.tracks = [f"generator@{s}" for s in seeds]
     cfg.trainer.eval.episodes, cfg.trainer.eval.laps = 1, 1
-    space = observation_space(int(cfg.env.lidar.beams), int(cfg.env.lidar.downsample))
+    space = ObservationContract.from_env(cfg.env).observation_space()
     policy = DreamerPolicy.from_checkpoint(policy_context(cfg, space), path, frozen=False)
     evaluator = PeriodicEvaluator(cfg, policy.agent, "cpu", path.parent)
     summary = evaluator(int(payload["counters"]["step"]), NoLogger())

@@ -101,12 +101,12 @@ def test_a_new_encoder(user_files):
     import gymnasium as gym
 
     from f1exp.dreamer import build_agent
-    from f1exp.sensors.observation import observation_space
+    from f1exp.sensors.observation import ObservationContract
 
     torch.set_num_threads(1)
     path = user_files("my_encoders", SCAN_ONLY_ENCODER, "encoder", "scan_only", SCAN_ONLY_YAML)
     cfg = compose(["encoder=scan_only", "model=size1m", path])
-    space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+    space = ObservationContract.from_env(cfg.env).observation_space()
     torch.manual_seed(0)
     agent = build_agent(cfg, space, gym.spaces.Box(-1.0, 1.0, (2,), np.float32))
     assert type(agent.wm.encoder).__name__ == "ScanOnly" and agent.wm.encoder.out_dim == 48

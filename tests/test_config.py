@@ -36,9 +36,9 @@ def options():
 
 
 def space(cfg):
-    from f1exp.sensors.observation import observation_space
+    from f1exp.sensors.observation import ObservationContract
 
-    return observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+    return ObservationContract.from_env(cfg.env).observation_space()
 
 
 @pytest.mark.parametrize(("group", "option"), list(options()))

@@ -9,17 +9,24 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig
 
 from f1exp.agents.policy import Policy, PolicyContext
-from f1exp.envs.factory import build_actions, build_lidar
+from f1exp.envs.factory import contract_actions
+from f1exp.sensors.observation import ObservationContract
 
 
 def policy_context(
-    cfg: DictConfig, observation_space, device: str = "cpu", rng: np.random.Generator | None = None
+    cfg: DictConfig,
+    observation_space,
+    device: str = "cpu",
+    rng: np.random.Generator | None = None,
+    contract: ObservationContract | None = None,
 ) -> PolicyContext:
+    """The context of cfg's env: its observation contract (built from cfg.env unless the caller
+    has it already) and its action scaling."""
+    contract = ObservationContract.from_env(cfg.env) if contract is None else contract
     return PolicyContext(
         observation_space=observation_space,
-        lidar=build_lidar(cfg.env),
-        downsample=int(cfg.env.lidar.downsample),
-        actions=build_actions(cfg.env),
+        contract=contract,
+        actions=contract_actions(contract),
         env=cfg.env,
         device=str(device),
         rng=rng,
@@ -46,8 +53,16 @@ def device_of(cfg: DictConfig) -> str:
     return "cuda" if torch.cuda.is_available() else "cpu"
 
 
-def build_policy(cfg: DictConfig, observation_space, device: str = "cpu") -> Policy:
-    """The policy of `agent=...` (cfg.agent.policy) for an env's observation space."""
+def build_policy(
+    cfg: DictConfig,
+    observation_space=None,
+    device: str = "cpu",
+    context: PolicyContext | None = None,
+) -> Policy:
+    """The policy of `agent=...` (cfg.agent.policy) for an env's observation space, or for the
+    caller's `context` (which then holds the observation space and the device)."""
     if cfg.agent.get("policy") is None:
         raise ValueError(f"agent={cfg.agent.get('name')} has no agent.policy node to drive with")
-    return make_policy(cfg.agent.policy, policy_context(cfg, observation_space, device))
+    if context is None:
+        context = policy_context(cfg, observation_space, device)
+    return make_policy(cfg.agent.policy, context)

@@ -33,12 +33,8 @@ class FollowTheGap(Policy):
         corner_slowdown: float,
         brake_distance: float,
     ) -> None:
-        lidar, downsample = context.lidar, context.downsample
-        beams = lidar.beams // downsample
-        # Centre angle of each min-pooled group of `downsample` raw beams.
-        raw = lidar.angles()
-        self.angles = raw[: beams * downsample].reshape(beams, downsample).mean(axis=1)
-        self.max_range = lidar.max_range
+        self.angles = context.contract.observed_angles()  # of the `lidar` key's beams
+        self.max_range = context.contract.scan.max_range
         self.actions = context.actions
         self.forward = np.abs(self.angles) <= 0.5 * field_of_view
         self.bubble_radius = bubble_radius

@@ -10,7 +10,7 @@ import numpy as np
 from omegaconf import DictConfig
 
 from f1exp.envs.actions import ActionScaler
-from f1exp.sensors.lidar import LidarSensor
+from f1exp.sensors.observation import ObservationContract
 
 
 class Policy(ABC):
@@ -46,10 +46,10 @@ class PolicyContext:
     every policy config node is a `_partial_` whose factory takes this as `context`."""
 
     observation_space: gym.spaces.Dict
-    lidar: LidarSensor  # the beam geometry the observations come from
-    downsample: int  # raw beams per observed beam (min-pooled)
+    contract: ObservationContract  # what the observations and actions mean (a checkpoint's
+    # policy is refused under another one)
     actions: ActionScaler  # normalised action <-> (steering angle, target speed)
-    env: DictConfig  # the env settings it drives under (a checkpoint checks its own against them)
+    env: DictConfig  # the env settings it drives under
     device: str = "cpu"  # torch device, for learned policies
     rng: np.random.Generator | None = None  # for stochastic policies; shared when given
 

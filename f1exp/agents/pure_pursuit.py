@@ -113,7 +113,7 @@ class PurePursuit(Policy):
         self.offset_gain = lookahead_offset_gain
         self.lookahead = (lookahead_min, lookahead_gain, lookahead_max)
         self.speed_preview = speed_preview
-        self.speed_scale = float(context.env.speed_scale)
+        self.speed_scale = context.contract.speed_scale
         self.actions = context.actions
         spacing = self.length / len(self.xy)
         self.window = max(2, int(math.ceil(search_window / spacing)))

@@ -53,11 +53,8 @@ class WallFollow(Policy):
             raise ValueError("agent.policy.speeds needs one entry more than steer_breaks")
         if not (0 < beam_spread < math.pi / 2 and dt > 0):
             raise ValueError("agent.policy: need 0 < beam_spread < pi/2 rad and dt > 0")
-        lidar, downsample = context.lidar, context.downsample
-        beams = lidar.beams // downsample
-        # Centre angle of each min-pooled group of `downsample` raw beams (as FollowTheGap).
-        self.angles = lidar.angles()[: beams * downsample].reshape(beams, downsample).mean(axis=1)
-        self.max_range = lidar.max_range
+        self.angles = context.contract.observed_angles()  # of the `lidar` key's beams
+        self.max_range = context.contract.scan.max_range
         self.actions = context.actions
         self.sign = SIDES[side]
         self.distance, self.spread, self.lookahead = distance, beam_spread, lookahead

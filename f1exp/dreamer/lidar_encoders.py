@@ -18,9 +18,11 @@ from collections.abc import Mapping
 import gymnasium as gym
 import torch
 
+from f1exp.sensors.observation import ObservedScan
+
 from .cnn import ConvStack
 from .encoders import Encoder, vector_keys
-from .lidar_images import BirdsEyeGrid, PolarImage, ScanGeometry, ScanProfile, ScanRaster
+from .lidar_images import BirdsEyeGrid, PolarImage, ScanProfile, ScanRaster
 from .nets import MLP
 from .transforms import symlog
 
@@ -87,7 +89,7 @@ class PolarCNNEncoder(LidarImageEncoder):
     """CNN over the polar range image (range bins x beams)."""
 
     def __init__(self, obs_space, units, norm, act, eps, lidar, lidar_key, image, cnn, vector):
-        raster = PolarImage(ScanGeometry.from_config(lidar), **image)
+        raster = PolarImage(ObservedScan.from_lidar(lidar, "encoder.lidar"), **image)
         super().__init__(obs_space, units, norm, act, eps, raster, lidar_key, cnn, vector)
 
 
@@ -95,7 +97,7 @@ class BirdsEyeCNNEncoder(LidarImageEncoder):
     """CNN over the bird's-eye occupancy grid."""
 
     def __init__(self, obs_space, units, norm, act, eps, lidar, lidar_key, image, cnn, vector):
-        raster = BirdsEyeGrid(ScanGeometry.from_config(lidar), **image)
+        raster = BirdsEyeGrid(ObservedScan.from_lidar(lidar, "encoder.lidar"), **image)
         super().__init__(obs_space, units, norm, act, eps, raster, lidar_key, cnn, vector)
 
 
@@ -103,5 +105,5 @@ class ScanConv1dEncoder(LidarImageEncoder):
     """1-D CNN over the beams of the scan itself (neighbouring beams share filters)."""
 
     def __init__(self, obs_space, units, norm, act, eps, lidar, lidar_key, cnn, vector):
-        raster = ScanProfile(ScanGeometry.from_config(lidar))
+        raster = ScanProfile(ObservedScan.from_lidar(lidar, "encoder.lidar"))
         super().__init__(obs_space, units, norm, act, eps, raster, lidar_key, cnn, vector)

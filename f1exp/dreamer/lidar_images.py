@@ -4,9 +4,10 @@ The env and the replay keep the compact scan (key `lidar`: range / env.lidar.max
 one value per min-pooled group of `downsample` raw beams); the encoders turn a batch of scans into
 images here, without gradients (a range bin or a pixel index is a step function of the range).
 
-Geometry (the LiDAR's contract, f1exp.sensors.lidar): raw beam i points at
--fov/2 + i fov / (beams - 1) from the heading, from a sensor `offset` metres ahead of base_link.
-An observed beam stands for its group of raw beams, so its angle is the mean of theirs. A
+Geometry: the observation contract's `ObservedScan` (f1exp.sensors.observation), which the
+encoders build from their `lidar: ${env.lidar}` node: raw beam i points at
+-fov/2 + i fov / (beams - 1) from the heading, from a sensor `offset` metres ahead of base_link;
+an observed beam stands for its group of raw beams, so its angle is the mean of theirs. A
 reading of exactly max range (1.0) is "no return within range" (the preprocessing maps NaN and
 +inf there, the sensor model clips there): the beam is free all the way and hits nothing.
 
@@ -22,69 +23,11 @@ reading of exactly max range (1.0) is "no return within range" (the preprocessin
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping
-from dataclasses import dataclass
-
 import numpy as np
 import torch
 from torch import nn
 
-GEOMETRY_KEYS = ("beams", "fov", "downsample", "max_range", "offset")
-
-
-@dataclass(frozen=True)
-class ScanGeometry:
-    """What the observed scan means in space: the env.lidar settings the encoders need."""
-
-    beams: int  # raw beams of the sensor (env.lidar.beams)
-    fov: float  # rad (env.lidar.fov)
-    downsample: int  # raw beams per observed beam (env.lidar.downsample)
-    max_range: float  # m, the range that reads 1.0 (env.lidar.max_range)
-    offset: float  # m, sensor ahead of base_link (env.lidar.offset)
-
-    def __post_init__(self) -> None:
-        if self.beams < 2:
-            raise ValueError(f"env.lidar.beams must be >= 2, got {self.beams}")
-        if self.downsample < 1 or self.beams % self.downsample:
-            raise ValueError(
-                f"env.lidar.downsample={self.downsample} must be >= 1 and divide "
-                f"env.lidar.beams={self.beams}"
-            )
-        if not 0.0 < self.fov <= 2.0 * math.pi:
-            raise ValueError(f"env.lidar.fov must be in (0, 2 pi], got {self.fov}")
-        if self.max_range <= 0.0:
-            raise ValueError(f"env.lidar.max_range must be > 0, got {self.max_range}")
-
-    @classmethod
-    def from_config(cls, node: Mapping) -> ScanGeometry:
-        """From the env.lidar node (the encoder configs pass it as `lidar: ${env.lidar}`)."""
-        missing = [k for k in GEOMETRY_KEYS if k not in node]
-        if missing:
-            raise KeyError(
-                f"encoder.lidar (= env.lidar, conf/env/default.yaml) lacks {missing}; "
-                f"has {sorted(node)}"
-            )
-        return cls(
-            beams=int(node["beams"]),
-            fov=float(node["fov"]),
-            downsample=int(node["downsample"]),
-            max_range=float(node["max_range"]),
-            offset=float(node["offset"]),
-        )
-
-    @property
-    def observed_beams(self) -> int:
-        return self.beams // self.downsample
-
-    def angles(self) -> np.ndarray:
-        """Observed beam angles (rad, float64, (L,)): the mean raw angle of each group."""
-        raw = -0.5 * self.fov + np.arange(self.beams) * (self.fov / (self.beams - 1))
-        return raw.reshape(self.observed_beams, self.downsample).mean(axis=1)
-
-    def angle_increment(self) -> float:
-        """Spacing of the observed beams: `downsample` raw increments."""
-        return self.downsample * self.fov / (self.beams - 1)
+from f1exp.sensors.observation import ObservedScan
 
 
 class ScanRaster(nn.Module):
@@ -92,7 +35,7 @@ class ScanRaster(nn.Module):
 
     shape: tuple[int, ...]
 
-    def __init__(self, geometry: ScanGeometry):
+    def __init__(self, geometry: ObservedScan):
         super().__init__()
         self.geometry = geometry
 
@@ -108,7 +51,7 @@ class ScanRaster(nn.Module):
 class ScanProfile(ScanRaster):
     """The normalised scan as a one-channel 1-D signal (N, 1, L), for convolutions over beams."""
 
-    def __init__(self, geometry: ScanGeometry):
+    def __init__(self, geometry: ObservedScan):
         super().__init__(geometry)
         self.shape = (1, geometry.observed_beams)
 
@@ -121,7 +64,7 @@ class ScanProfile(ScanRaster):
 class PolarImage(ScanRaster):
     """(N, L) scan -> (N, 1, bins, L) range image; see the module docstring."""
 
-    def __init__(self, geometry: ScanGeometry, bins: int, free: float, hit: float, occluded: float):
+    def __init__(self, geometry: ObservedScan, bins: int, free: float, hit: float, occluded: float):
         super().__init__(geometry)
         if bins < 1:
             raise ValueError(f"encoder.image.bins must be >= 1, got {bins}")
@@ -155,7 +98,7 @@ class BirdsEyeGrid(ScanRaster):
 
     def __init__(
         self,
-        geometry: ScanGeometry,
+        geometry: ObservedScan,
         rows: int,
         cols: int,
         x_min: float,

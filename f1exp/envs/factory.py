@@ -11,23 +11,29 @@ from f1exp.envs.actions import ActionScaler
 from f1exp.envs.race_env import EpisodeRules, RaceEnv
 from f1exp.envs.rewards import Reward
 from f1exp.sensors.lidar import LidarSensor
+from f1exp.sensors.observation import ObservationContract
 
 
 def build_lidar(env_cfg: DictConfig) -> LidarSensor:
-    c = env_cfg.lidar
+    """The simulated sensor: the contract's beam geometry with env.lidar.noise_std's noise."""
+    scan = ObservationContract.from_env(env_cfg).scan
     return LidarSensor(
-        beams=int(c.beams),
-        fov=float(c.fov),
-        max_range=float(c.max_range),
-        min_range=float(c.min_range),
-        noise_std=float(c.noise_std),
-        offset=float(c.offset),
+        beams=scan.beams,
+        fov=scan.fov,
+        max_range=scan.max_range,
+        min_range=scan.min_range,
+        noise_std=float(env_cfg.lidar.noise_std),
+        offset=scan.offset,
     )
 
 
+def contract_actions(contract: ObservationContract) -> ActionScaler:
+    """The contract's action envelope as the scaler the env, the policies and the ROS node use."""
+    return ActionScaler(steer_max=contract.steer_max, v_min=contract.v_min, v_max=contract.v_max)
+
+
 def build_actions(env_cfg: DictConfig) -> ActionScaler:
-    a = env_cfg.action
-    return ActionScaler(steer_max=float(a.steer_max), v_min=float(a.v_min), v_max=float(a.v_max))
+    return contract_actions(ObservationContract.from_env(env_cfg))
 
 
 def build_track(track_cfg: DictConfig, seed: int | None = None):
@@ -39,6 +45,7 @@ def build_track(track_cfg: DictConfig, seed: int | None = None):
 
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
     env_cfg = cfg.env
+    contract = ObservationContract.from_env(env_cfg)
     lidar = build_lidar(env_cfg)
     vehicle = instantiate(cfg.vehicle)
     track = build_track(cfg.track)
@@ -59,20 +66,14 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
     track_factory = None
     if env_cfg.new_track_each_episode:
         track_factory = partial(build_track, cfg.track)
-    downsample = int(env_cfg.lidar.downsample)
-    if lidar.beams % downsample:
-        raise ValueError(
-            f"env.lidar.downsample={downsample} must divide env.lidar.beams={lidar.beams}"
-        )
     return RaceEnv(
         track=track,
         sim_factory=lambda t: sim_factory(track=t),
         lidar=lidar,
-        downsample=downsample,
-        actions=build_actions(env_cfg),
+        contract=contract,
+        actions=contract_actions(contract),
         reward=Reward(terms),
         rules=rules,
-        speed_scale=float(env_cfg.speed_scale),
         track_factory=track_factory,
         render_mode=render_mode,
         footprint=vehicle.footprint,

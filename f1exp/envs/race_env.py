@@ -15,7 +15,7 @@ from f1exp.envs.inputs import check_on_road, check_reset_options
 from f1exp.envs.laps import LapCounter
 from f1exp.envs.rewards import Reward, StepContext
 from f1exp.sensors.lidar import LidarSensor
-from f1exp.sensors.observation import build_observation, observation_space
+from f1exp.sensors.observation import ObservationContract
 from f1exp.sim.base import CarState, SimBackend
 from f1exp.sim.randomize import (
     ActionDelay,
@@ -65,9 +65,10 @@ class RaceEnv(gym.Env):
     info["nonfinite_actions"]: rewards and observations stay finite. An action of another shape
     than (2,) is a ValueError.
 
-    Observation space: Dict of float32 vectors (f1exp.sensors.observation): `lidar` (the scan
-    min-pooled to env.lidar.beams / env.lidar.downsample beams, range / max_range in [0, 1]),
-    `speed` (m/s / env.speed_scale), `steering` (angle / steer_max), `prev_action` (2,).
+    Observation space: Dict of float32 vectors, built by the observation contract
+    (`contract`, f1exp.sensors.observation): `lidar` (the scan min-pooled to env.lidar.beams /
+    env.lidar.downsample beams, range / max_range in [0, 1]), `speed` (m/s / env.speed_scale),
+    `steering` (angle / steer_max), `prev_action` (2,).
 
     Rewards: the weighted sum of the reward group's terms (conf/reward/), each term's weighted
     value in info["reward_terms"].
@@ -107,11 +108,10 @@ class RaceEnv(gym.Env):
         track,
         sim_factory: Callable[[Any], SimBackend],
         lidar: LidarSensor,
-        downsample: int,
+        contract: ObservationContract,
         actions: ActionScaler,
         reward: Reward,
         rules: EpisodeRules,
-        speed_scale: float,
         track_factory: Callable[[int], Any] | None = None,
         render_mode: str | None = None,
         footprint: Footprint | None = None,
@@ -124,18 +124,22 @@ class RaceEnv(gym.Env):
         self.footprint = footprint  # the car's body, drawn by render()
         self.sim_factory = sim_factory
         self.track_factory = track_factory
+        if lidar.beams != contract.scan.beams:  # the sensor must cast what the contract pools
+            raise ValueError(
+                f"the LiDAR casts {lidar.beams} beams, the observation contract expects "
+                f"env.lidar.beams={contract.scan.beams}"
+            )
         self.lidar = lidar
-        self.downsample = downsample
+        self.contract = contract
         self.actions = actions
         self.reward = reward
         self.rules = rules
-        self.speed_scale = speed_scale
         self.randomizer = randomizer
         self.vehicle = vehicle
         self.domain: dict = {}
         self.sensor = lidar  # this episode's LiDAR (randomised noise and dropout)
         self.delay = ActionDelay(0, (0.0, 0.0))
-        self.observation_space = observation_space(lidar.beams, downsample)
+        self.observation_space = contract.observation_space()
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         self.nonfinite_actions = 0
         self._use_track(track)
@@ -255,16 +259,7 @@ class RaceEnv(gym.Env):
         return float(left if lateral >= 0 else right)
 
     def _observe(self, state: CarState, scan: np.ndarray) -> dict[str, np.ndarray]:
-        return build_observation(
-            scan,
-            state.speed,
-            state.steer,
-            self.prev_action,
-            max_range=self.lidar.max_range,
-            downsample=self.downsample,
-            speed_scale=self.speed_scale,
-            steer_max=self.actions.steer_max,
-        )
+        return self.contract.observe(scan, state.speed, state.steer, self.prev_action)
 
     def _info(self, state: CarState, scan: np.ndarray, collision: bool) -> dict[str, Any]:
         total = self.laps.progress

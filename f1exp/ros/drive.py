@@ -31,36 +31,38 @@ log = logging.getLogger(__name__)
 
 
 def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = None) -> DriverNode:
-    """The driver node for the composed config; the policy from cfg.agent unless given."""
-    from f1exp.envs.factory import build_actions, build_lidar
-    from f1exp.sensors.observation import observation_space
+    """The driver node for the composed config; the policy from cfg.agent unless given. The
+    observation contract (env.lidar, env.speed_scale, env.action) is built once, here, and
+    shared by the node and the policy."""
+    from f1exp.agents.build import build_policy, device_of, policy_context
+    from f1exp.envs.factory import contract_actions
+    from f1exp.sensors.observation import ObservationContract
 
-    lidar = build_lidar(cfg.env)
-    downsample = int(cfg.env.lidar.downsample)
+    contract = ObservationContract.from_env(cfg.env)
     if policy is None:
-        from f1exp.agents.build import build_policy, device_of
-
         threads = cfg.ros.driver.get("torch_threads")
         if threads is not None and cfg.agent.name != "ftg":
             import torch  # before the policy starts torch's thread pools
 
             torch.set_num_threads(int(threads))
 
-        policy = build_policy(cfg, observation_space(lidar.beams, downsample), device_of(cfg))
+        space = contract.observation_space()
+        context = policy_context(cfg, space, device_of(cfg), contract=contract)
+        policy = build_policy(cfg, context=context)
     d = cfg.ros.driver
     vehicle = instantiate(cfg.vehicle)
     cap = math.inf if d.max_speed is None else float(d.max_speed)
     limits = CommandLimits(vehicle.s_min, vehicle.s_max, vehicle.v_min, min(vehicle.v_max, cap))
+    angles = contract.scan.raw_angles()  # the sensor's beams the model expects
+    matcher = ScanMatcher(angles, str(d.scan_mismatch), float(d.angle_tolerance))
     return DriverNode(
         transport,
         policy,
         ros_settings(cfg.ros),
-        lidar=lidar,
-        downsample=downsample,
-        actions=build_actions(cfg.env),
-        speed_scale=float(cfg.env.speed_scale),
+        contract=contract,
+        actions=contract_actions(contract),
         limits=limits,
-        matcher=ScanMatcher(lidar.angles(), str(d.scan_mismatch), float(d.angle_tolerance)),
+        matcher=matcher,
         watchdog_timeout=float(d.watchdog_timeout),
     )
 

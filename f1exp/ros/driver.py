@@ -2,14 +2,14 @@
 
 Independent of the middleware: it reads messages by attribute and publishes through a
 `Transport`. Per scan: resample it onto the model's beams if its geometry differs
-(ScanMatcher), build the observation exactly as the env does (`build_observation`, which runs
-`preprocess_scan`), ask the policy, scale its action as the env does (`ActionScaler`), clamp to
-the car's limits and publish. A recurrent policy keeps its state across scans; a message on the
-reset topic or on /initialpose resets it. A policy that follows a path on the map
-(Policy.uses_pose) gets the pose of the latest odometry message (map -> base_link, the frame of
-the track's files); until one came, the node publishes speed 0. The watchdog (`tick`, called
-periodically) publishes speed 0 while no usable scan came for more than `watchdog_timeout`
-seconds, or before the first.
+(ScanMatcher), build the observation exactly as the env does (the observation contract's
+`observe`, which runs `preprocess_scan`), ask the policy, scale its action as the env does
+(`ActionScaler`), clamp to the car's limits and publish. A recurrent policy keeps its state
+across scans; a message on the reset topic or on /initialpose resets it. A policy that follows
+a path on the map (Policy.uses_pose) gets the pose of the latest odometry message (map ->
+base_link, the frame of the track's files); until one came, the node publishes speed 0. The
+watchdog (`tick`, called periodically) publishes speed 0 while no usable scan came for more
+than `watchdog_timeout` seconds, or before the first.
 """
 
 from __future__ import annotations
@@ -28,8 +28,7 @@ from f1exp.ros.convert import time_msg, yaw_of
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.ros.settings import RosSettings
 from f1exp.ros.transport import Transport
-from f1exp.sensors.lidar import LidarSensor
-from f1exp.sensors.observation import build_observation
+from f1exp.sensors.observation import ObservationContract
 
 log = logging.getLogger(__name__)
 
@@ -63,10 +62,8 @@ class DriverNode:
         transport: Transport,
         policy: Policy,
         settings: RosSettings,
-        lidar: LidarSensor,
-        downsample: int,
+        contract: ObservationContract,
         actions: ActionScaler,
-        speed_scale: float,
         limits: CommandLimits,
         matcher: ScanMatcher,
         watchdog_timeout: float,
@@ -78,10 +75,8 @@ class DriverNode:
         self.msgs = transport.msgs
         self.policy = policy
         self.frame = settings.frames.base_link
-        self.lidar = lidar
-        self.downsample = downsample
+        self.contract = contract
         self.actions = actions
-        self.speed_scale = speed_scale
         self.limits = limits
         self.matcher = matcher
         self.watchdog_timeout = watchdog_timeout
@@ -95,7 +90,8 @@ class DriverNode:
         self._forget()
         # The observation's compiled kernels load at their first call (about a second): here,
         # not at the first scan, which the car and the watchdog wait on.
-        self.observe(np.full(lidar.beams, lidar.max_range, dtype=np.float32))
+        scan = contract.scan
+        self.observe(np.full(scan.beams, scan.max_range, dtype=np.float32))
 
         t, m = settings.topics, self.msgs
         self._publish = transport.publisher(t.drive, m.AckermannDriveStamped, settings.publish)
@@ -111,17 +107,8 @@ class DriverNode:
         self.prev_action = np.zeros(2, dtype=np.float32)
 
     def observe(self, ranges: np.ndarray) -> dict:
-        """The env's observation of a matched scan and the car's state (build_observation)."""
-        return build_observation(
-            ranges,
-            self.speed,
-            self.steer,
-            self.prev_action,
-            max_range=self.lidar.max_range,
-            downsample=self.downsample,
-            speed_scale=self.speed_scale,
-            steer_max=self.actions.steer_max,
-        )
+        """The env's observation of a matched scan and the car's state (the contract's)."""
+        return self.contract.observe(ranges, self.speed, self.steer, self.prev_action)
 
     # -- callbacks -----------------------------------------------------------------------------
 

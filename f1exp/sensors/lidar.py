@@ -11,6 +11,12 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def beam_angles(beams: int, fov: float) -> np.ndarray:
+    """Raw beam i points at `-fov/2 + i * fov / (beams - 1)` from the heading (rad, float64):
+    the formula of the public contract, here once (the sensor and the observation use it)."""
+    return -0.5 * fov + np.arange(beams) * (fov / (beams - 1))
+
+
 @dataclass(frozen=True)
 class LidarSensor:
     """A planar scanning LiDAR (Hokuyo UST-10LX class by default, see conf/env/default.yaml).
@@ -48,7 +54,7 @@ class LidarSensor:
 
     def angles(self) -> np.ndarray:
         """Beam angles relative to the heading, radians, shape (beams,)."""
-        return -0.5 * self.fov + np.arange(self.beams) * self.angle_increment
+        return beam_angles(self.beams, self.fov)
 
     def measure(self, true_ranges: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """What the sensor reports for exact ray-cast distances: Gaussian noise, dropped beams

@@ -12,7 +12,7 @@ from f1exp.agents.build import build_policy
 from f1exp.agents.policy import with_pose
 from f1exp.agents.pure_pursuit import pursuit_steer
 from f1exp.config import compose
-from f1exp.sensors.observation import observation_space
+from f1exp.sensors.observation import ObservationContract
 
 L = 0.33
 
@@ -50,7 +50,7 @@ def circle_policy(*overrides, radius=10.0):
             *overrides,
         ]
     )
-    space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+    space = ObservationContract.from_env(cfg.env).observation_space()
     return cfg, build_policy(cfg, space), space
 
 

@@ -11,14 +11,14 @@ import pytest
 
 from f1exp.agents.build import build_policy
 from f1exp.config import compose
-from f1exp.sensors.observation import observation_space
+from f1exp.sensors.observation import ObservationContract
 
 
 @functools.lru_cache
 def _built(*overrides):
     # downsample 1: every beam observed, so ranges are exact at the beams' own angles
     cfg = compose(["agent=wall_follow", "env.lidar.downsample=1", *overrides])
-    space = observation_space(cfg.env.lidar.beams, 1)
+    space = ObservationContract.from_env(cfg.env).observation_space()
     return cfg, build_policy(cfg, space)
 
 

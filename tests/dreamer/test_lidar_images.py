@@ -6,13 +6,19 @@ import numpy as np
 import pytest
 import torch
 
-from f1exp.dreamer.lidar_images import BirdsEyeGrid, PolarImage, ScanGeometry, ScanProfile
+from f1exp.dreamer.lidar_images import BirdsEyeGrid, PolarImage, ScanProfile
 from f1exp.sensors.lidar import LidarSensor
+from f1exp.sensors.observation import ObservedScan
+
+
+def observed(**kw):  # the observed scan; the rasters do not read the minimum range
+    return ObservedScan(min_range=0.0, **kw)
+
 
 # The default sensor (conf/env/default.yaml): 1080 beams over 4.7 rad, 30 m, 108 observed beams.
-DEFAULT = ScanGeometry(beams=1080, fov=4.7, downsample=10, max_range=30.0, offset=0.275)
+DEFAULT = observed(beams=1080, fov=4.7, downsample=10, max_range=30.0, offset=0.275)
 # Three observed beams at -3 pi / 8, 0, +3 pi / 8 (groups of 3 raw beams, pi / 8 apart).
-THREE = ScanGeometry(beams=9, fov=math.pi, downsample=3, max_range=30.0, offset=0.3)
+THREE = observed(beams=9, fov=math.pi, downsample=3, max_range=30.0, offset=0.3)
 POLAR_VALUES = dict(free=0.0, hit=1.0, occluded=0.5)
 BEV_VALUES = dict(unknown=0.5, free=0.0, hit=1.0)
 
@@ -39,13 +45,14 @@ def test_observed_beam_angles_are_the_group_means_of_the_sensor_beams():
 
 
 def test_geometry_from_config_names_missing_keys_and_bad_values():
-    node = dict(beams=1080, fov=4.7, downsample=10, max_range=30.0, offset=0.275, noise_std=0.01)
-    assert ScanGeometry.from_config(node) == DEFAULT
+    node = dict(beams=1080, fov=4.7, downsample=10, max_range=30.0, offset=0.275, noise_std=0.01,
+                min_range=0.0)  # fmt: skip
+    assert ObservedScan.from_lidar(node) == DEFAULT
     del node["max_range"]
     with pytest.raises(KeyError, match=r"env\.lidar.*max_range"):
-        ScanGeometry.from_config(node)
+        ObservedScan.from_lidar(node)
     with pytest.raises(ValueError, match="env.lidar.downsample"):
-        ScanGeometry(beams=1080, fov=4.7, downsample=7, max_range=30.0, offset=0.0)
+        observed(beams=1080, fov=4.7, downsample=7, max_range=30.0, offset=0.0)
 
 
 def test_polar_wall_at_two_metres_fills_the_same_bin_of_every_beam():
@@ -61,7 +68,7 @@ def test_polar_wall_at_two_metres_fills_the_same_bin_of_every_beam():
 
 
 def test_polar_bins_of_single_beams_and_no_return():
-    geometry = ScanGeometry(beams=5, fov=math.pi, downsample=1, max_range=10.0, offset=0.0)
+    geometry = observed(beams=5, fov=math.pi, downsample=1, max_range=10.0, offset=0.0)
     polar = PolarImage(geometry, bins=10, **POLAR_VALUES)
     # 1 m bins: 0.5 m -> bin 0, 3.2 m -> bin 3, 9.99 m -> bin 9, 0 m -> bin 0, 10 m: no return.
     scan = torch.tensor([[0.05, 0.32, 0.999, 0.0, 1.0]])
@@ -112,7 +119,7 @@ def test_bev_wall_one_metre_to_the_left_lies_in_the_column_at_y_plus_one():
 
 def test_bev_ray_fill_marks_pixels_before_the_hit_free():
     # A full circle of beams, 1 degree apart, all hitting a round wall 2 m away.
-    geometry = ScanGeometry(beams=360, fov=2 * math.pi * 359 / 360, downsample=1, max_range=10.0,
+    geometry = observed(beams=360, fov=2 * math.pi * 359 / 360, downsample=1, max_range=10.0,
                             offset=0.0)  # fmt: skip
     grid = bev(geometry, ray_fill=True, rows=40, cols=40, x_min=-5, x_max=5, y_min=-5, y_max=5)
     image = grid(torch.full((1, 360), 0.2))[0, 0].numpy()

@@ -39,7 +39,7 @@ def test_reset_pose_is_exact_and_info_contract(env):
     assert info["scan"].shape == (env.lidar.beams,)
     assert info["speed"] == pytest.approx(0.0, abs=1e-9)
     assert info["lap"] == 0 and info["lap_times"] == [] and info["collision"] is False
-    assert obs["lidar"].shape == (env.lidar.beams // env.downsample,)
+    assert obs["lidar"].shape == (env.lidar.beams // env.contract.scan.downsample,)
 
 
 def test_fixed_start_is_on_the_centerline_at_s0():

@@ -10,14 +10,14 @@ from f1exp.config import compose
 from f1exp.dreamer import build_agent
 from f1exp.dreamer.checkpoint import save_checkpoint
 from f1exp.ros.drive import build_driver
-from f1exp.sensors.observation import observation_space
+from f1exp.sensors.observation import ObservationContract
 
 
 @pytest.fixture
 def untrained(tmp_path):
     torch.set_num_threads(1)
     cfg = compose(["agent=dreamer", "model=size1m"])
-    space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+    space = ObservationContract.from_env(cfg.env).observation_space()
     agent = build_agent(cfg, space, gym.spaces.Box(-1, 1, (2,), np.float32))
     path = tmp_path / "agent.pt"
     config = OmegaConf.to_container(cfg, resolve=True)

@@ -14,12 +14,20 @@ from f1exp.envs.actions import ActionScaler
 from f1exp.ros.driver import CommandLimits, DriverNode
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.sensors.lidar import LidarSensor, preprocess_scan
+from f1exp.sensors.observation import ObservationContract, ObservedScan
 
 LIDAR = LidarSensor(beams=1080, fov=4.7, max_range=30.0, min_range=0.0, noise_std=0.0, offset=0.275)
 S_MAX = 0.4189
 ACTIONS = ActionScaler(steer_max=S_MAX, v_min=0.5, v_max=5.0)
 LIMITS = CommandLimits(-S_MAX, S_MAX, -5.0, 20.0)
 SPEED_SCALE = 5.0
+CONTRACT = ObservationContract(
+    ObservedScan(beams=1080, fov=4.7, max_range=30.0, min_range=0.0, offset=0.275, downsample=10),
+    speed_scale=SPEED_SCALE,
+    steer_max=S_MAX,
+    v_min=0.5,
+    v_max=5.0,
+)
 TIMEOUT = 0.1
 
 
@@ -52,10 +60,8 @@ def rig(memory_transport, settings):
             memory_transport,
             policy,
             settings,
-            lidar=LIDAR,
-            downsample=10,
+            contract=CONTRACT,
             actions=ACTIONS,
-            speed_scale=SPEED_SCALE,
             limits=limits,
             matcher=ScanMatcher(LIDAR.angles(), mode, 0.005),
             watchdog_timeout=TIMEOUT,

@@ -15,9 +15,17 @@ from f1exp.ros.convert import quaternion_msg
 from f1exp.ros.driver import CommandLimits, DriverNode
 from f1exp.ros.scan_matching import ScanMatcher
 from f1exp.sensors.lidar import LidarSensor
+from f1exp.sensors.observation import ObservationContract, ObservedScan
 
 LIDAR = LidarSensor(beams=1080, fov=4.7, max_range=30.0, min_range=0.0, noise_std=0.0, offset=0.275)
 ACTIONS = ActionScaler(steer_max=0.4189, v_min=0.5, v_max=5.0)
+CONTRACT = ObservationContract(
+    ObservedScan(beams=1080, fov=4.7, max_range=30.0, min_range=0.0, offset=0.275, downsample=10),
+    speed_scale=5.0,
+    steer_max=0.4189,
+    v_min=0.5,
+    v_max=5.0,
+)
 
 
 class PoseRecorder(Policy):
@@ -60,10 +68,8 @@ def test_a_pose_policy_gets_odometry_and_waits_for_it(memory_transport, settings
         t,
         policy,
         settings,
-        lidar=LIDAR,
-        downsample=10,
+        contract=CONTRACT,
         actions=ACTIONS,
-        speed_scale=5.0,
         limits=CommandLimits(-0.4189, 0.4189, -5.0, 20.0),
         matcher=ScanMatcher(LIDAR.angles(), "resample", 0.005),
         watchdog_timeout=0.1,
@@ -84,7 +90,7 @@ def test_pure_pursuit_on_the_node_commands_what_it_commands_in_the_env(memory_tr
     from f1exp.agents.policy import with_pose
     from f1exp.config import compose
     from f1exp.ros.drive import build_driver
-    from f1exp.sensors.observation import build_observation, observation_space
+    from f1exp.sensors.observation import ObservationContract
 
     t = memory_transport
     cfg = compose(["agent=pure_pursuit", "track=oval"])
@@ -94,12 +100,9 @@ def test_pure_pursuit_on_the_node_commands_what_it_commands_in_the_env(memory_tr
     t.deliver("/ego_racecar/odom", odom(t, *pose, speed))
     t.deliver("/scan", scan(t, ranges))
     # The same policy in the env's way: observation and pose as f1exp-eval gives them.
-    space = observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
-    direct = build_policy(cfg, space)
-    obs = build_observation(
-        ranges, speed, 0.0, np.zeros(2, np.float32), max_range=30.0, downsample=10,
-        speed_scale=float(cfg.env.speed_scale), steer_max=direct.actions.steer_max,
-    )  # fmt: skip
+    contract = ObservationContract.from_env(cfg.env)
+    direct = build_policy(cfg, contract.observation_space())
+    obs = contract.observe(ranges, speed, 0.0, np.zeros(2, np.float32))
     want = direct.actions.to_command(direct.act(with_pose(direct, obs, pose)))
     assert drives(t)[-1] == pytest.approx(want, abs=1e-6)
     assert math.isfinite(drives(t)[-1][0]) and drives(t)[-1][1] > 0

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from f1exp.sensors.lidar import LidarSensor, preprocess_scan
-from f1exp.sensors.observation import build_observation, observation_space
+from f1exp.sensors.observation import ObservationContract, ObservedScan
 
 
 def test_beam_angles_follow_f1tenth_gym_convention():
@@ -47,17 +47,11 @@ def test_measure_adds_noise_and_clips():
 
 
 def test_observation_matches_space():
-    space = observation_space(1080, 10)
-    obs = build_observation(
-        np.full(1080, 3.0),
-        2.5,
-        0.2,
-        np.array([0.5, np.nan]),
-        max_range=30.0,
-        downsample=10,
-        speed_scale=5.0,
-        steer_max=0.4,
-    )
+    scan = ObservedScan(beams=1080, fov=4.7, max_range=30.0, min_range=0.0, offset=0.275,
+                        downsample=10)  # fmt: skip
+    contract = ObservationContract(scan, speed_scale=5.0, steer_max=0.4, v_min=0.5, v_max=5.0)
+    space = contract.observation_space()
+    obs = contract.observe(np.full(1080, 3.0), 2.5, 0.2, np.array([0.5, np.nan]))
     assert space.contains(obs)
     assert obs["speed"][0] == pytest.approx(0.5)
     assert obs["steering"][0] == pytest.approx(0.5)
