@@ -1,7 +1,9 @@
 """`f1exp-eval agent=ftg|dreamer [checkpoint=PATH] track=...`: evaluation episodes -> results.json.
 
 Each episode starts as cfg.eval.start says (default: on the centerline at s = 0, facing along it)
-and ends after cfg.eval.laps laps, a collision, or cfg.eval.time_limit seconds. The run directory
+and ends after cfg.eval.laps laps, a collision, or cfg.eval.time_limit seconds. With a
+checkpoint, the env observes and acts under the checkpoint's observation contract (its env.lidar,
+env.speed_scale and env.action: f1exp.evaluation.adoption). The run directory
 gets results.json ({"episodes": [...], "summary": {...}}) and one trajectory PNG per episode.
 With eval.num_envs=N (eval.workers=process for one process each) N episodes run side by side.
 """
@@ -28,10 +30,12 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
 
     from f1exp.agents.build import device_of
     from f1exp.evaluation import evaluation_config, run_episodes, summarize
+    from f1exp.evaluation.adoption import adopt_checkpoint_contract
     from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
 
     hydra = HydraConfig.get() if HydraConfig.initialized() else None
     refuse_ignored_overrides(cfg)
+    cfg = adopt_checkpoint_contract(cfg)  # a checkpoint drives under its own contract
     device = device_of(cfg)
     cfg = evaluation_config(cfg)
     track, episodes = run_episodes(cfg, device)

@@ -6,7 +6,8 @@ raceline's lap time, collisions, progress, and the totals), leaderboard.csv, tra
 and results.json (provenance and every episode) to leaderboard.out or the run directory.
 Returns the median ratio to Hydra (inf without any lap). Its config is f1exp's with the preset
 experiments/leaderboard.yaml (leaderboard.*, track=circuit, the 8 m/s speed envelope, 1 episode
-of 2 laps per circuit), which main() chooses unless the command line names another preset.
+of 2 laps per circuit), which main() chooses unless the command line names another preset. A
+checkpoint drives under its own observation contract (f1exp.evaluation.adoption).
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
     from hydra.core.hydra_config import HydraConfig
 
     from f1exp.agents.build import device_of
+    from f1exp.evaluation.adoption import adopt_checkpoint_contract
     from f1exp.evaluation.leaderboard import run_leaderboard, totals
     from f1exp.evaluation.leaderboard_report import (
         csv_rows,
@@ -39,6 +41,7 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
     from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
 
     refuse_ignored_overrides(cfg)
+    cfg = adopt_checkpoint_contract(cfg)  # a checkpoint drives under its own contract
     hydra_cfg = HydraConfig.get() if HydraConfig.initialized() else None
     sim = hydra_cfg.runtime.choices.get("sim") if hydra_cfg else None
     out = Path(cfg.leaderboard.out) if cfg.leaderboard.out is not None else run_dir

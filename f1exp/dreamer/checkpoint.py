@@ -130,16 +130,59 @@ def upgrade_config(config: dict[str, Any]) -> dict[str, Any]:
     return OmegaConf.to_container(cfg)
 
 
+def _peek(path: Path) -> dict[str, Any]:
+    """The payload memory-mapped: its plain entries without reading its tensors into memory."""
+    import torch
+
+    path = Path(path)
+    if path.is_dir():
+        path = path / "checkpoint.pt"
+    if not path.exists():
+        raise CheckpointError(f"checkpoint not found: {path}")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True, mmap=True)
+    except Exception as e:  # noqa: BLE001 - load_checkpoint names the problem in detail
+        raise CheckpointError(f"checkpoint {path}: cannot read its config: {e}") from e
+    if not isinstance(payload, dict) or "config" not in payload:
+        raise CheckpointError(f"{path} is not an f1exp checkpoint (expected format {FORMAT})")
+    return payload
+
+
 def saved_config(path: Path) -> dict[str, Any]:
     """The (upgraded) config a checkpoint was trained with, read without loading its tensors
     into memory (memory-mapped)."""
-    import torch
+    return upgrade_config(_peek(path)["config"])
+
+
+def checkpoint_contract(payload: dict[str, Any], path: Path):
+    """The observation contract a checkpoint's policy was trained under: its `contract` entry
+    (f1exp.training.checkpoint writes it), or for a checkpoint saved before it had one, the
+    same settings read from the env node of the config it carries."""
+    from f1exp.sensors.observation import ObservationContract
 
     try:
-        payload = torch.load(Path(path), map_location="cpu", weights_only=True, mmap=True)
-    except Exception as e:  # noqa: BLE001 - load_checkpoint has already named the problem
-        raise CheckpointError(f"checkpoint {path}: cannot read its config: {e}") from e
-    return upgrade_config(payload["config"])
+        if "contract" in payload:
+            return ObservationContract.from_dict(payload["contract"], where="contract")
+        return ObservationContract.from_dict(payload["config"]["env"], where="config.env")
+    except (KeyError, ValueError, TypeError) as e:
+        raise CheckpointError(f"checkpoint {path}: its observation contract: {e}") from e
+
+
+def saved_contract(path: Path):
+    """`checkpoint_contract` of the file at `path`, read without loading its tensors."""
+    return checkpoint_contract(_peek(path), path)
+
+
+def check_contract(saved, contract, path: Path) -> None:
+    """Refuse to run a checkpoint's policy under another observation contract than its own
+    (its weights read those observations and act on those actions), naming every key."""
+    diffs = saved.differences(contract)
+    if diffs:
+        trained = ", ".join(f"env.{k}={a}" for k, a, _ in diffs)
+        given = ", ".join(f"env.{k}={b}" for k, _, b in diffs)
+        raise CheckpointError(
+            f"checkpoint {path} was trained with {trained}, but the config has {given}"
+        )
 
 
 def check_compatible(saved_cfg, cfg, path: Path, keys, prefix: str = "") -> None:
@@ -191,7 +234,7 @@ def export_weights(src: Path, dst: Path) -> None:
     or best.pt) to `dst`: what a driver needs, nothing a continued run would."""
     payload = load_checkpoint(src)
     agent = {k: v for k, v in payload["agent"].items() if k != "optimizer"}
-    keep = {k: payload[k] for k in ("config", "counters", "evaluation") if k in payload}
+    keep = {k: payload[k] for k in ("config", "contract", "counters", "evaluation") if k in payload}
     save_checkpoint(dst, {**keep, "agent": agent})
 
 

@@ -71,23 +71,28 @@ class DreamerPolicy(Policy):
     @classmethod
     def from_checkpoint(cls, context: PolicyContext, path, frozen: bool = True) -> DreamerPolicy:
         """The agent saved by f1exp-train (the checkpoint carries its own config), on
-        context.device; refused if it was trained on other observations or actions than
-        context.env gives. `frozen` (agent.policy.frozen): its readout as a frozen graph."""
+        context.device; refused if it was trained under another observation contract than
+        context.contract (f1exp-eval, -leaderboard and -drive adopt the checkpoint's first:
+        f1exp.evaluation.adoption). `frozen` (agent.policy.frozen): its readout as a frozen
+        graph."""
         import gymnasium as gym
         import torch
         from omegaconf import OmegaConf
 
         from .agent import build_agent
-        from .checkpoint import CheckpointError, check_compatible, load_checkpoint
+        from .checkpoint import (
+            CheckpointError,
+            check_contract,
+            checkpoint_contract,
+            load_checkpoint,
+        )
 
         if path is None:
             raise ValueError("agent=dreamer needs checkpoint=PATH (a file written by f1exp-train)")
         device = torch.device(context.device)
         payload = load_checkpoint(Path(path), map_location=str(device))
         saved = OmegaConf.create(payload["config"])
-        keys = ("lidar.beams", "lidar.fov", "lidar.max_range", "lidar.downsample")
-        keys += ("action", "speed_scale")
-        check_compatible(saved.env, context.env, Path(path), keys=keys, prefix="env.")
+        check_contract(checkpoint_contract(payload, Path(path)), context.contract, Path(path))
         act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         agent = build_agent(saved, context.observation_space, act_space, device)
         try:

@@ -2,8 +2,9 @@
 
 Subscribes ros.topics.scan / odom / reset / initialpose, publishes ros.topics.drive (see
 conf/ros/default.yaml and f1exp/ros/README.md). The model's LiDAR, action scaling and
-observation come from the same env config the policy was trained with (env.lidar, env.action,
-env.speed_scale); the car's limits from vehicle.*. On exit it publishes a last speed-0 command.
+observation are the observation contract (env.lidar, env.action, env.speed_scale), with a
+checkpoint its own (f1exp.evaluation.adoption); the car's limits from vehicle.*. On exit it
+publishes a last speed-0 command.
 """
 
 from __future__ import annotations
@@ -84,9 +85,11 @@ def set_priority(nice) -> None:
 
 def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -> None:
     """Drive until `should_stop()` (default: SIGINT or SIGTERM)."""
+    from f1exp.evaluation.adoption import adopt_checkpoint_contract
     from f1exp.evaluation.provenance import refuse_ignored_overrides
 
     refuse_ignored_overrides(cfg)  # before the transport: a wrong command line starts nothing
+    cfg = adopt_checkpoint_contract(cfg)  # a checkpoint drives under its own contract
     set_priority(cfg.ros.driver.nice)
     settings = ros_settings(cfg.ros)
     transport = make_transport(

@@ -1,5 +1,6 @@
 """The trainer's checkpoint: the agent, the replay, the counters and the RNG states, with the
-config the run trains with, in one file written atomically (f1exp.dreamer.checkpoint)."""
+config the run trains with and its observation contract (`contract`: what the weights read and
+act on, f1exp.sensors.observation), in one file written atomically (f1exp.dreamer.checkpoint)."""
 
 from __future__ import annotations
 
@@ -11,15 +12,12 @@ from omegaconf import DictConfig, OmegaConf
 
 from f1exp.dreamer.checkpoint import (
     CheckpointError,
-    check_compatible,
+    check_contract,
+    checkpoint_contract,
     load_checkpoint,
     save_checkpoint,
 )
-
-# What a checkpoint's weights assume of the env: a run started from them (init_from) must see
-# the same observations and act on the same actions.
-CONTRACT_KEYS = ("lidar.beams", "lidar.fov", "lidar.max_range", "lidar.downsample")
-CONTRACT_KEYS += ("action", "speed_scale")
+from f1exp.sensors.observation import ObservationContract
 
 
 @dataclass
@@ -37,6 +35,7 @@ def save_run(path: Path, cfg: DictConfig, agent, replay, ratio, counters: Counte
         path,
         {
             "config": OmegaConf.to_container(cfg, resolve=True),
+            "contract": ObservationContract.from_env(cfg.env).to_dict(),
             "agent": agent.state_dict(),
             "replay": replay.state_dict(),
             "counters": {**asdict(counters), "ratio": ratio.state_dict()},
@@ -52,6 +51,7 @@ def save_best(path: Path, cfg: DictConfig, agent, counters: Counters, evaluation
         path,
         {
             "config": OmegaConf.to_container(cfg, resolve=True),
+            "contract": ObservationContract.from_env(cfg.env).to_dict(),
             "agent": agent.state_dict(with_optimizer=False),
             "counters": asdict(counters),
             "evaluation": {k: v for k, v in evaluation.items() if v is not None},
@@ -86,8 +86,8 @@ def init_weights(path: Path, cfg: DictConfig, agent) -> dict:
     replay start fresh. Refused, naming the key, when the checkpoint was trained on other
     observations or actions. Returns what the run records of its origin."""
     payload = load_checkpoint(Path(path))
-    saved = OmegaConf.create(payload["config"])
-    check_compatible(saved.env, cfg.env, Path(path), keys=CONTRACT_KEYS, prefix="env.")
+    saved = checkpoint_contract(payload, Path(path))
+    check_contract(saved, ObservationContract.from_env(cfg.env), Path(path))
     weights = {k: v for k, v in payload["agent"].items() if k != "optimizer"}
     weights.update(updates=0, nonfinite_skips=0)  # a new run counts its own updates
     try:
