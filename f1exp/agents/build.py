@@ -15,14 +15,17 @@ from f1exp.sensors.observation import ObservationContract
 
 def policy_context(
     cfg: DictConfig,
-    observation_space,
+    observation_space=None,
     device: str = "cpu",
     rng: np.random.Generator | None = None,
     contract: ObservationContract | None = None,
 ) -> PolicyContext:
     """The context of cfg's env: its observation contract (built from cfg.env unless the caller
-    has it already) and its action scaling."""
+    has it already), its action scaling and its observation space (the contract's unless the
+    caller gives the env's)."""
     contract = ObservationContract.from_env(cfg.env) if contract is None else contract
+    if observation_space is None:
+        observation_space = contract.observation_space()
     return PolicyContext(
         observation_space=observation_space,
         contract=contract,

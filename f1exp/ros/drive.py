@@ -47,8 +47,7 @@ def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = 
 
             torch.set_num_threads(int(threads))
 
-        space = contract.observation_space()
-        context = policy_context(cfg, space, device_of(cfg), contract=contract)
+        context = policy_context(cfg, device=device_of(cfg), contract=contract)
         policy = build_policy(cfg, context=context)
     d = cfg.ros.driver
     vehicle = instantiate(cfg.vehicle)
