@@ -85,14 +85,17 @@ def test_adopt_checkpoint_contract_reads_the_file_and_skips_hand_written_drivers
 
 
 def test_the_trainers_checkpoints_carry_the_contract(tmp_path):
-    from f1exp.dreamer.checkpoint import load_checkpoint
-    from f1exp.training.checkpoint import Counters, save_best
+    from f1exp.dreamer.checkpoint import export_weights, load_checkpoint
+    from f1exp.training.checkpoint import Counters, save_best, save_run
 
-    class Weights:
+    class State:  # stands for the agent, the replay and the ratio: only their state is saved
         def state_dict(self, with_optimizer=True):
             return {}
 
     cfg = compose(["experiments=generalist"])
-    save_best(tmp_path / "best.pt", cfg, Weights(), Counters(), {})
-    payload = load_checkpoint(tmp_path / "best.pt")
-    assert payload["contract"] == generalist_env().to_dict()
+    save_best(tmp_path / "best.pt", cfg, State(), Counters(), {})
+    save_run(tmp_path / "checkpoint.pt", cfg, State(), State(), State(), Counters())
+    export_weights(tmp_path / "checkpoint.pt", tmp_path / "agent.pt")  # what ships keeps it
+    for name in ("best.pt", "checkpoint.pt", "agent.pt"):
+        payload = load_checkpoint(tmp_path / name)
+        assert payload["contract"] == generalist_env().to_dict()
