@@ -2,8 +2,9 @@
 
 Subscribes ros.topics.scan / odom / reset / initialpose, publishes ros.topics.drive (see
 conf/ros/default.yaml and f1exp/ros/README.md). The model's LiDAR, action scaling and
-observation come from the same env config the policy was trained with (env.lidar, env.action,
-env.speed_scale); the car's limits from vehicle.*. On exit it publishes a last speed-0 command.
+observation are the observation contract (env.lidar, env.action, env.speed_scale), with a
+checkpoint its own (f1exp.evaluation.adoption); the car's limits from vehicle.*. On exit it
+publishes a last speed-0 command.
 """
 
 from __future__ import annotations
@@ -31,36 +32,37 @@ log = logging.getLogger(__name__)
 
 
 def build_driver(cfg: DictConfig, transport: Transport, policy: Policy | None = None) -> DriverNode:
-    """The driver node for the composed config; the policy from cfg.agent unless given."""
-    from f1exp.envs.factory import build_actions, build_lidar
-    from f1exp.sensors.observation import observation_space
+    """The driver node for the composed config; the policy from cfg.agent unless given. The
+    observation contract (env.lidar, env.speed_scale, env.action) is built once, here, and
+    shared by the node and the policy."""
+    from f1exp.agents.build import build_policy, device_of, policy_context
+    from f1exp.envs.factory import contract_actions
+    from f1exp.sensors.observation import ObservationContract
 
-    lidar = build_lidar(cfg.env)
-    downsample = int(cfg.env.lidar.downsample)
+    contract = ObservationContract.from_env(cfg.env)
     if policy is None:
-        from f1exp.agents.build import build_policy, device_of
-
         threads = cfg.ros.driver.get("torch_threads")
         if threads is not None and cfg.agent.name != "ftg":
             import torch  # before the policy starts torch's thread pools
 
             torch.set_num_threads(int(threads))
 
-        policy = build_policy(cfg, observation_space(lidar.beams, downsample), device_of(cfg))
+        context = policy_context(cfg, device=device_of(cfg), contract=contract)
+        policy = build_policy(cfg, context=context)
     d = cfg.ros.driver
     vehicle = instantiate(cfg.vehicle)
     cap = math.inf if d.max_speed is None else float(d.max_speed)
     limits = CommandLimits(vehicle.s_min, vehicle.s_max, vehicle.v_min, min(vehicle.v_max, cap))
+    angles = contract.scan.raw_angles()  # the sensor's beams the model expects
+    matcher = ScanMatcher(angles, str(d.scan_mismatch), float(d.angle_tolerance))
     return DriverNode(
         transport,
         policy,
         ros_settings(cfg.ros),
-        lidar=lidar,
-        downsample=downsample,
-        actions=build_actions(cfg.env),
-        speed_scale=float(cfg.env.speed_scale),
+        contract=contract,
+        actions=contract_actions(contract),
         limits=limits,
-        matcher=ScanMatcher(lidar.angles(), str(d.scan_mismatch), float(d.angle_tolerance)),
+        matcher=matcher,
         watchdog_timeout=float(d.watchdog_timeout),
     )
 
@@ -82,9 +84,11 @@ def set_priority(nice) -> None:
 
 def run_driver(cfg: DictConfig, should_stop: Callable[[], bool] | None = None) -> None:
     """Drive until `should_stop()` (default: SIGINT or SIGTERM)."""
+    from f1exp.evaluation.adoption import adopt_checkpoint_contract
     from f1exp.evaluation.provenance import refuse_ignored_overrides
 
     refuse_ignored_overrides(cfg)  # before the transport: a wrong command line starts nothing
+    cfg = adopt_checkpoint_contract(cfg)  # a checkpoint drives under its own contract
     set_priority(cfg.ros.driver.nice)
     settings = ros_settings(cfg.ros)
     transport = make_transport(
