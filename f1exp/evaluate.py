@@ -2,7 +2,8 @@
 
 Each episode starts as cfg.eval.start says (default: on the centerline at s = 0, facing along it)
 and ends after cfg.eval.laps laps, a collision, or cfg.eval.time_limit seconds. The run directory
-gets results.json ({"episodes": [...], "summary": {...}}) and one trajectory PNG per episode.
+gets results.json ({"episodes": [...], "summary": {...}}) and one trajectory PNG per episode
+(eval.video=true: an MP4 and a GIF of each too, f1exp/evaluation/video.py).
 With eval.num_envs=N (eval.workers=process for one process each) N episodes run side by side.
 """
 
@@ -29,11 +30,13 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
     from f1exp.agents.build import device_of
     from f1exp.evaluation import evaluation_config, run_episodes, summarize
     from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
+    from f1exp.evaluation.video import default_folder
 
     hydra = HydraConfig.get() if HydraConfig.initialized() else None
     refuse_ignored_overrides(cfg)
     device = device_of(cfg)
     cfg = evaluation_config(cfg)
+    default_folder(cfg, out_dir)  # eval.video: the videos beside results.json
     track, episodes = run_episodes(cfg, device)
     for k, result in enumerate(episodes):
         laps = [round(t, 2) for t in result.lap_times]

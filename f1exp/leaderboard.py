@@ -37,12 +37,14 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
         write_csv,
     )
     from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
+    from f1exp.evaluation.video import default_folder
 
     refuse_ignored_overrides(cfg)
     hydra_cfg = HydraConfig.get() if HydraConfig.initialized() else None
     sim = hydra_cfg.runtime.choices.get("sim") if hydra_cfg else None
     out = Path(cfg.leaderboard.out) if cfg.leaderboard.out is not None else run_dir
     out.mkdir(parents=True, exist_ok=True)
+    default_folder(cfg, out)  # eval.video: each circuit's videos beside the table
     device = device_of(cfg)
     title = f"{cfg.agent.name} on sim={sim or cfg.sim._target_}"
 

@@ -12,3 +12,22 @@ num_envs: 1              # > 1: episodes run side by side in this many envs (epi
 workers: none            # none: those envs in this process; process: one worker process each
 render_png: true         # top-down trajectory picture per episode
 objective: progress      # what f1exp-eval returns to a sweeper: progress | lap_time (trainer.objective)
+# Videos (f1exp/evaluation/video.py, frames by f1exp/sim/frames.py; the same frame as the env's
+# render() in rgb_array mode). With eval.num_envs=1 only: frames come from the env in this process.
+video: false             # an MP4 and a GIF of every episode in the run folder (or video_dir)
+video_dir: null          # null: the run folder (the leaderboard's: leaderboard.out)
+video_name: "{track}_{episode}"  # file name without suffix: {track} name, {episode} from 0
+video_view: follow       # follow: a window that moves with the car | track: the whole track
+video_window: 16.0       # m across the follow view's width (the height by the frame's aspect)
+video_width: 640         # px, even (H.264's 4:2:0 colour)
+video_height: 480        # px, even
+video_margin_px: 10      # px of border around the track in the track view
+video_fps: 25            # frames per second of simulated time: a frame every round(control rate
+                         # / fps) control steps (25 Hz control: 25 -> every step), played in real time
+video_quality: 7         # H.264 quality on imageio's 0 (smallest) .. 10 (best) scale
+video_rays: 20           # every n-th LiDAR beam drawn as a ray (0: hits only)
+video_font_px: 18        # px: the height of the text (lap, lap time, last lap, speed)
+gif: true                # also a GIF (smaller, for a README) beside each MP4
+gif_fps: 10              # GIF frames per second: every round(video fps / gif_fps)-th video frame
+gif_scale: 0.5           # GIF size as a fraction of the video's
+gif_max_seconds: 30.0    # s of the episode in the GIF, from its start (a README picture, not a race)

@@ -11,6 +11,7 @@ from f1exp.envs.actions import ActionScaler
 from f1exp.envs.race_env import EpisodeRules, RaceEnv
 from f1exp.envs.rewards import Reward
 from f1exp.sensors.lidar import LidarSensor
+from f1exp.sim.frames import FrameDrawer, FrameStyle
 
 
 def build_lidar(env_cfg: DictConfig) -> LidarSensor:
@@ -78,6 +79,8 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
         footprint=vehicle.footprint,
         randomizer=instantiate(cfg.randomize),
         vehicle=vehicle,
+        # render()'s frames are the evaluation videos' (eval.video_*)
+        frames=FrameDrawer(FrameStyle.from_config(cfg.eval)) if render_mode else None,
     )
 
 

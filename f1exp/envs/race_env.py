@@ -17,6 +17,7 @@ from f1exp.envs.rewards import Reward, StepContext
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sensors.observation import build_observation, observation_space
 from f1exp.sim.base import CarState, SimBackend
+from f1exp.sim.frames import FrameDrawer, lap_lines
 from f1exp.sim.randomize import (
     ActionDelay,
     DomainRandomizer,
@@ -97,7 +98,8 @@ class RaceEnv(gym.Env):
 
     Arguments: `sim_factory(track)` builds the backend for a track; `track_factory(seed)` is
     given when the track changes every episode (env.new_track_each_episode); `footprint` is the
-    car's body, drawn by `render()`; `vehicle` is the nominal car the randomizer perturbs.
+    car's body, drawn by `render()` (in `frames`' view and size); `vehicle` is the nominal car
+    the randomizer perturbs.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
@@ -117,11 +119,13 @@ class RaceEnv(gym.Env):
         footprint: Footprint | None = None,
         randomizer: DomainRandomizer | None = None,
         vehicle=None,
+        frames: FrameDrawer | None = None,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
         self.footprint = footprint  # the car's body, drawn by render()
+        self.frames = frames or FrameDrawer()  # render()'s view, size and text (eval.video_*)
         self.sim_factory = sim_factory
         self.track_factory = track_factory
         self.lidar = lidar
@@ -221,17 +225,21 @@ class RaceEnv(gym.Env):
         return self._observe(state, scan), reward, terminated, truncated, info
 
     def render(self):
+        """rgb_array: the frame of evaluation videos (f1exp.sim.frames), (H, W, 3) uint8."""
         if self.render_mode != "rgb_array":
             return None
-        from f1exp.sim.render import render_topdown
-
-        return render_topdown(
+        if self.footprint is None:
+            raise ValueError("render() needs the car's footprint (vehicle.footprint)")
+        laps, speed = self.laps, self.sim.state.speed
+        text = lap_lines(laps.laps, laps.lap_times, self.t, speed, self.rules.max_laps)
+        return self.frames.frame(
             self.track,
             self.sim.state.pose,
-            scan_ranges=self._last_scan,
+            self.footprint,
+            self.trajectory,
+            scan=self._last_scan,
             lidar=self.lidar,
-            trajectory=np.asarray(self.trajectory),
-            footprint=self.footprint,
+            lines=text,
         )
 
     def close(self) -> None:

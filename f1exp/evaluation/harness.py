@@ -12,6 +12,7 @@ from f1exp.envs.factory import build_env, build_track
 from f1exp.envs.vector import make_vector_env
 from f1exp.evaluation.episodes import run_episode, run_vector_episodes
 from f1exp.evaluation.record import EpisodeResult
+from f1exp.evaluation.video import recorded
 
 
 def evaluation_config(cfg: DictConfig) -> DictConfig:
@@ -34,13 +35,16 @@ def run_episodes(cfg: DictConfig, device: str = "cpu") -> tuple[object, list[Epi
     if num_envs < 1:
         raise ValueError(f"eval.num_envs must be >= 1, got {num_envs}")
     if num_envs == 1:
-        env = build_env(cfg)
+        env = build_env(cfg, render_mode="rgb_array" if cfg.eval.video else None)
         policy = build_policy(cfg, env.observation_space, device)
+        driven = recorded(env, cfg.eval)  # with eval.video, every episode's MP4 and GIF
         try:
-            episodes = [run_episode(env, policy, seed=int(cfg.seed) + k) for k in range(count)]
+            episodes = [run_episode(driven, policy, seed=int(cfg.seed) + k) for k in range(count)]
         finally:
-            env.close()
+            driven.close()
         return env.track, episodes
+    if cfg.eval.video:
+        raise ValueError("eval.video=true draws from one env in this process: set eval.num_envs=1")
     if cfg.env.new_track_each_episode:
         raise ValueError(
             "eval.num_envs > 1 needs one track for all episodes: "
