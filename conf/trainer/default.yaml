@@ -28,3 +28,5 @@ eval:
   tracks: [train]        # train | <conf/track option> | csv:PATH
   episodes: 1
   laps: 1
+  video: false           # a GIF of the first track's best episode in TensorBoard's images
+                         # (eval/video; frames and GIF as eval.video_* and eval.gif_* say)

@@ -232,3 +232,11 @@ def recorded(env: gym.Env, ev) -> gym.Env:
     if ev.video_dir is None:
         raise ValueError("eval.video=true needs eval.video_dir (f1exp-eval sets the run folder)")
     return EpisodeVideos(env, VideoSettings.from_config(ev), Path(str(ev.video_dir)))
+
+
+def gif_recorder(env: gym.Env, ev) -> EpisodeVideos:
+    """The env recording each episode as a GIF in memory (`.gifs`), drawn as the eval node `ev`
+    says: what periodic evaluation logs to TensorBoard."""
+    from dataclasses import replace
+
+    return EpisodeVideos(env, replace(VideoSettings.from_config(ev), gif=True), None)

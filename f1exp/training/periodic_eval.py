@@ -18,6 +18,7 @@ from f1exp.config import compose
 from f1exp.dreamer.policy import DreamerPolicy
 from f1exp.envs.factory import build_env
 from f1exp.evaluation import evaluation_config, run_episode, summarize
+from f1exp.evaluation.video import gif_recorder
 
 
 def track_config(name: str, cfg: DictConfig) -> DictConfig:
@@ -46,12 +47,15 @@ class PeriodicEvaluator:
         base.eval.laps = int(ev.laps)
         base.env.max_laps = int(ev.laps)
         self.envs = {}
+        self.video = bool(ev.video)  # the first track's episodes as GIFs (in memory)
         for name in ev.tracks:
             c = base.copy()
             c.track = track_config(str(name), cfg)
             c.env.new_track_each_episode = False
             c.randomize = compose(["randomize=none"]).randomize
-            self.envs[str(name)] = build_env(c)
+            video = self.video and not self.envs
+            env = build_env(c, render_mode="rgb_array" if video else None)
+            self.envs[str(name)] = gif_recorder(env, cfg.eval) if video else env
         self.policy = DreamerPolicy(agent, device, explore=False)
         self.episodes = int(ev.episodes)
         self.seed = int(cfg.seed)
@@ -74,8 +78,11 @@ class PeriodicEvaluator:
             self._log("eval" if k == 0 else f"eval_{name}", summary, step, logger)
             best = max(results, key=lambda r: r.progress)
             path = np.column_stack([best.trajectory, best.speeds])  # coloured by speed
-            image = render_topdown(env.track, None, trajectory=path)
+            image = render_topdown(env.unwrapped.track, None, trajectory=path)
             logger.image(f"{'eval' if k == 0 else f'eval_{name}'}/trajectory", image, step)
+            if k == 0 and self.video:  # one GIF per episode, in order
+                logger.gif("eval/video", env.gifs[results.index(best)], step)
+                env.gifs.clear()
             if k == 0:
                 first = summary
         if len(self.envs) == 1:

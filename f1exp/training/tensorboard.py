@@ -6,6 +6,7 @@ checkpoint's step, so a killed-and-resumed run draws one continuous curve.
 
 from __future__ import annotations
 
+import io
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -73,6 +74,17 @@ class TensorBoardLogger:
 
     def image(self, tag: str, image_hwc: np.ndarray, step: int) -> None:
         self.writer.add_image(tag, image_hwc, step, dataformats="HWC")
+
+    def gif(self, tag: str, gif: bytes, step: int) -> None:
+        """An animated GIF as an image summary (TensorBoard's images tab plays it). This is what
+        add_video writes; add_video itself needs moviepy to encode, which f1exp does not ship."""
+        from PIL import Image
+        from tensorboard.compat.proto.summary_pb2 import Summary
+
+        width, height = Image.open(io.BytesIO(gif)).size
+        image = Summary.Image(height=height, width=width, colorspace=3, encoded_image_string=gif)
+        summary = Summary(value=[Summary.Value(tag=tag, image=image)])
+        self.writer.file_writer.add_summary(summary, step)
 
     def progress(self, step: int, **postfix: str) -> None:
         self._postfix.update(postfix)
