@@ -24,7 +24,8 @@ video_height: 480        # px, even
 video_margin_px: 10      # px of border around the track in the track view
 video_fps: 25            # frames per second of simulated time: a frame every round(control rate
                          # / fps) control steps (25 Hz control: 25 -> every step), played in real time
-video_quality: 7         # H.264 quality on imageio's 0 (smallest) .. 10 (best) scale
+video_quality: 5         # H.264 quality on imageio's 1 (smallest) .. 10 (best) scale: crf 25
+video_preset: veryfast   # libx264's speed/size trade-off: ultrafast .. slow (experiments/bench_video.py)
 video_rays: 20           # every n-th LiDAR beam drawn as a ray (0: hits only)
 video_font_px: 18        # px: the height of the text (lap, lap time, last lap, speed)
 gif: true                # also a GIF (smaller, for a README) beside each MP4

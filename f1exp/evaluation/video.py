@@ -19,13 +19,16 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+X264_PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow")
+
 
 @dataclass(frozen=True)
 class VideoSettings:
     """conf/eval/default.yaml: eval.video_* and eval.gif_*."""
 
     fps: float = 25.0
-    quality: float = 7.0  # imageio's 0 (worst) .. 10 (best) for libx264
+    quality: float = 5.0  # imageio's 1 (worst) .. 10 (best): libx264's crf = 51 (1 - q / 10)
+    preset: str = "veryfast"  # libx264's speed/size trade-off
     gif: bool = True
     gif_fps: float = 10.0
     gif_scale: float = 0.5
@@ -36,8 +39,12 @@ class VideoSettings:
         for key, value in (("video_fps", self.fps), ("gif_fps", self.gif_fps)):
             if not value > 0:
                 raise ValueError(f"eval.{key} must be > 0 frames per second, got {value}")
-        if not 0 <= self.quality <= 10:
-            raise ValueError(f"eval.video_quality must be in [0, 10], got {self.quality}")
+        if not 1 <= self.quality <= 10:
+            raise ValueError(f"eval.video_quality must be in [1, 10], got {self.quality}")
+        if self.preset not in X264_PRESETS:
+            raise ValueError(
+                f"eval.video_preset must be one of {X264_PRESETS}, got {self.preset!r}"
+            )
         if not 0 < self.gif_scale <= 1:
             raise ValueError(f"eval.gif_scale must be in (0, 1], got {self.gif_scale}")
         if not self.gif_max_seconds > 0:
@@ -55,6 +62,7 @@ class VideoSettings:
         return cls(
             fps=float(ev.video_fps),
             quality=float(ev.video_quality),
+            preset=str(ev.video_preset),
             gif=bool(ev.gif),
             gif_fps=float(ev.gif_fps),
             gif_scale=float(ev.gif_scale),
@@ -95,6 +103,7 @@ class Clip:
                 fps=self.fps,
                 codec="libx264",
                 quality=settings.quality,
+                ffmpeg_params=["-preset", settings.preset],
                 pixelformat="yuv420p",  # what every player decodes
                 macro_block_size=2,  # frames are even-sized (FrameStyle checks): never rescaled
             )
