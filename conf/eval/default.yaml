@@ -18,7 +18,7 @@ video: false             # an MP4 and a GIF of every episode in the run folder (
 video_dir: null          # null: the run folder (the leaderboard's: leaderboard.out)
 video_name: "{track}_{episode}"  # file name without suffix: {track} name, {episode} from 0
 video_view: follow       # follow: a window that moves with the car | track: the whole track
-video_window: 16.0       # m across the follow view's width (the height by the frame's aspect)
+video_window: 20.0       # m across the follow view's width (the height by the frame's aspect)
 video_width: 640         # px, even (H.264's 4:2:0 colour)
 video_height: 480        # px, even
 video_margin_px: 10      # px of border around the track in the track view

@@ -30,7 +30,7 @@ class FrameStyle:
     width: int = 640  # px
     height: int = 480  # px
     view: str = "follow"  # follow: a window centred on the car; track: the whole track
-    window: float = 16.0  # m across the follow view's width (its height by the aspect)
+    window: float = 20.0  # m across the follow view's width (its height by the aspect)
     margin_px: int = 10  # border around the track in the track view
     ray_stride: int = 20  # every n-th LiDAR beam drawn as a ray (0: no rays, hits only)
     font_px: int = 18  # text height

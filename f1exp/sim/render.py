@@ -56,20 +56,29 @@ class _View:
         )
 
 
-def _fill(img: np.ndarray, polygons_px: list[np.ndarray], color) -> None:
-    """Even-odd fill of closed pixel polygons, sampled at pixel centres."""
+def _fill(img: np.ndarray, polygons_px: list[np.ndarray], color, band: int = 256) -> None:
+    """Even-odd fill of closed pixel polygons, sampled at pixel centres. Rows go in bands of
+    `band`, each against only the edges that reach it: a circuit's walls (thousands of edges)
+    over a picture thousands of rows high would otherwise cost edges x rows."""
     h, w = img.shape[:2]
     a = np.vstack(polygons_px)
     b = np.vstack([np.roll(p, -1, axis=0) for p in polygons_px])
-    rows = np.arange(h) + 0.5
-    crosses = (a[:, 1:2] <= rows) != (b[:, 1:2] <= rows)  # (edges, rows)
-    e, r = np.nonzero(crosses)
-    t = (rows[r] - a[e, 1]) / (b[e, 1] - a[e, 1])
-    x = a[e, 0] + t * (b[e, 0] - a[e, 0])
-    col = np.clip(np.ceil(x - 0.5), 0, w).astype(np.int64)  # first pixel centre right of x
-    toggles = np.bincount(r * (w + 1) + col, minlength=h * (w + 1)).reshape(h, w + 1)
-    inside = np.cumsum(toggles, axis=1)[:, :w] % 2 == 1
-    img[inside] = color
+    low, high = np.minimum(a[:, 1], b[:, 1]), np.maximum(a[:, 1], b[:, 1])
+    for top in range(0, h, band):
+        rows = np.arange(top, min(top + band, h)) + 0.5
+        reach = (high >= rows[0]) & (low <= rows[-1])
+        if not reach.any():
+            continue
+        ea, eb = a[reach], b[reach]
+        crosses = (ea[:, 1:2] <= rows) != (eb[:, 1:2] <= rows)  # (edges, rows)
+        e, r = np.nonzero(crosses)
+        t = (rows[r] - ea[e, 1]) / (eb[e, 1] - ea[e, 1])
+        x = ea[e, 0] + t * (eb[e, 0] - ea[e, 0])
+        col = np.clip(np.ceil(x - 0.5), 0, w).astype(np.int64)  # first pixel centre right of x
+        n = len(rows)
+        toggles = np.bincount(r * (w + 1) + col, minlength=n * (w + 1)).reshape(n, w + 1)
+        inside = np.cumsum(toggles, axis=1)[:, :w] % 2 == 1
+        img[top : top + n][inside] = color
 
 
 def _dots(img: np.ndarray, pts_px: np.ndarray, colors, radius: int) -> None:
