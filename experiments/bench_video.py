@@ -45,15 +45,16 @@ def drive(cfg, steps: int) -> tuple[object, list[dict]]:
     policy = build_policy(cfg, env.observation_space)
     obs, info = env.reset(seed=0)
     policy.reset()
-    states = []
-    for _ in range(steps + 1):
+    states, done = [], False
+    while True:
         text = lap_lines(info["lap"], info["lap_times"], info["time"], info["speed"], None)
         states.append({"pose": info["pose"], "scan": info["scan"], "lines": text})
+        if done or len(states) > steps:
+            break
         obs, _, terminated, truncated, info = env.step(
             policy.act(with_pose(policy, obs, info["pose"]))
         )
-        if terminated or truncated:
-            break
+        done = terminated or truncated
     return env, states
 
 

@@ -30,5 +30,6 @@ video_rays: 20           # every n-th LiDAR beam drawn as a ray (0: hits only)
 video_font_px: 18        # px: the height of the text (lap, lap time, last lap, speed)
 gif: true                # also a GIF (smaller, for a README) beside each MP4
 gif_fps: 10              # GIF frames per second: every round(video fps / gif_fps)-th video frame
+                         # (25 fps: every 2nd, played at 12.5 fps); browsers play at most 50
 gif_scale: 0.5           # GIF size as a fraction of the video's
 gif_max_seconds: 30.0    # s of the episode in the GIF, from its start (a README picture, not a race)

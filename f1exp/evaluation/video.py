@@ -127,8 +127,8 @@ class Clip:
             return None
         out = io.BytesIO()
         first, *rest = self._gif
-        # GIF delays are in hundredths of a second: the nearest, at least one
-        delay = max(10, 10 * round(self.gif_frame_ms / 10))
+        # GIF delays are in hundredths of a second; browsers play one under 2/100 s as 1/10 s
+        delay = max(20, 10 * round(self.gif_frame_ms / 10))
         first.save(out, format="GIF", save_all=True, append_images=rest, duration=delay, loop=0)
         self._gif = []
         return out.getvalue()
