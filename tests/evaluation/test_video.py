@@ -5,6 +5,7 @@ import imageio.v2 as imageio
 import imageio.v3 as iio
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env
 from hydra.utils import instantiate
 
 import f1exp
@@ -106,6 +107,14 @@ def test_render_gives_the_configured_frame():
     assert env.metadata["render_fps"] == 25  # what gymnasium's RecordVideo plays at
     env.close()
     assert f1exp.make_env(*SHORT).render() is None  # render_mode None: no frames
+
+
+@pytest.mark.filterwarnings("ignore:.*Box observation space")  # the unbounded speed, known
+def test_gymnasiums_checker_passes_the_rgb_array_mode():
+    """What gymnasium's RecordVideo relies on (it needs moviepy to write, f1exp doesn't ship it)."""
+    env = f1exp.make_env(*SHORT, render_mode="rgb_array")
+    check_env(env)  # its render checks included
+    env.close()
 
 
 @pytest.mark.parametrize(
