@@ -105,8 +105,20 @@ def chassis_inertial(car: CarSpec, vehicle: VehicleParams) -> tuple[float, float
     return m_chassis, x_chassis, izz
 
 
-def car_mjcf(car: CarSpec, vehicle: VehicleParams) -> tuple[str, str]:
-    """(body XML, actuator XML) of the car; actuators: steer_left, steer_right, drive."""
+def car_mjcf(
+    car: CarSpec,
+    vehicle: VehicleParams,
+    prefix: str = "",
+    body_group: int = CAR_GROUP,
+    body_contype: int = BODY_BIT,
+    body_conaffinity: int = 0,
+) -> tuple[str, str]:
+    """(body XML, actuator XML) of the car; actuators: steer_left, steer_right, drive.
+
+    Several cars in one model (f1exp.sim.mujoco_cars) each get their own `prefix` before every
+    name, their body box its own geom group (the other cars' LiDAR sees only that group) and
+    contact bits that let bodies touch each other; the defaults are the one car's model."""
+    n = prefix
     L, r, hw = vehicle.wheelbase, car.wheel_radius, 0.5 * car.track_width
     knuckle_inertia = 0.4 * car.knuckle_mass * r**2  # taken as a sphere of the wheel's size
     m_chassis, x_chassis, izz = chassis_inertial(car, vehicle)
@@ -119,38 +131,38 @@ def car_mjcf(car: CarSpec, vehicle: VehicleParams) -> tuple[str, str]:
 
     def wheel(name: str, y: float) -> str:
         return (
-            f'<body name="{name}" pos="0 {y:.12g} 0"><joint name="{name}" type="hinge" '
-            f'axis="0 1 0"/><geom name="{name}" {wheel_geom}/></body>'
+            f'<body name="{n}{name}" pos="0 {y:.12g} 0"><joint name="{n}{name}" type="hinge" '
+            f'axis="0 1 0"/><geom name="{n}{name}" {wheel_geom}/></body>'
         )
 
     def knuckle(side: str, y: float) -> str:
         k_i = f"{knuckle_inertia:.12g}"
         return (
-            f'<body name="knuckle_{side}" pos="{L:.12g} {y:.12g} 0">'
+            f'<body name="{n}knuckle_{side}" pos="{L:.12g} {y:.12g} 0">'
             f'<inertial pos="0 0 0" mass="{car.knuckle_mass:.12g}" '
             f'diaginertia="{k_i} {k_i} {k_i}"/>'
-            f'<joint name="steer_{side}" type="hinge" axis="0 0 1" '
+            f'<joint name="{n}steer_{side}" type="hinge" axis="0 0 1" '
             f'damping="{car.steer_damping:.12g}" armature="{car.steer_armature:.12g}"/>'
             f"{wheel('wheel_f' + side[0], 0.0)}</body>"
         )
 
-    body = f"""<body name="chassis" pos="0 0 {r:.12g}" sleep="never">
-  <joint name="x" type="slide" axis="1 0 0"/><joint name="y" type="slide" axis="0 1 0"/>
-  <joint name="z" type="slide" axis="0 0 1"/><joint name="yaw" type="hinge" axis="0 0 1"/>
+    body = f"""<body name="{n}chassis" pos="0 0 {r:.12g}" sleep="never">
+  <joint name="{n}x" type="slide" axis="1 0 0"/><joint name="{n}y" type="slide" axis="0 1 0"/>
+  <joint name="{n}z" type="slide" axis="0 0 1"/><joint name="{n}yaw" type="hinge" axis="0 0 1"/>
   <inertial pos="{x_chassis:.12g} 0 0" mass="{m_chassis:.12g}"
     diaginertia="{izz:.12g} {izz:.12g} {izz:.12g}"/>
-  <geom name="chassis" type="box" pos="{vehicle.body_offset:.12g} 0 {box_z:.12g}"
+  <geom name="{n}chassis" type="box" pos="{vehicle.body_offset:.12g} 0 {box_z:.12g}"
     size="{0.5 * vehicle.length:.12g} {0.5 * vehicle.width:.12g} {hz:.12g}" mass="0"
-    group="{CAR_GROUP}" contype="{BODY_BIT}" conaffinity="0"/>
-  <site name="drive" pos="0 0 0"/>
+    group="{body_group}" contype="{body_contype}" conaffinity="{body_conaffinity}"/>
+  <site name="{n}drive" pos="0 0 0"/>
   {knuckle("left", hw)}{knuckle("right", -hw)}
   {wheel("wheel_rl", hw)}{wheel("wheel_rr", -hw)}
 </body>"""
     force = vehicle.m * vehicle.a_max
     actuators = (
-        f'<position name="steer_left" joint="steer_left" kp="{car.steer_kp:.12g}"/>'
-        f'<position name="steer_right" joint="steer_right" kp="{car.steer_kp:.12g}"/>'
-        f'<velocity name="drive" site="drive" gear="1 0 0 0 0 0" '
+        f'<position name="{n}steer_left" joint="{n}steer_left" kp="{car.steer_kp:.12g}"/>'
+        f'<position name="{n}steer_right" joint="{n}steer_right" kp="{car.steer_kp:.12g}"/>'
+        f'<velocity name="{n}drive" site="{n}drive" gear="1 0 0 0 0 0" '
         f'kv="{vehicle.m * car.speed_gain:.12g}" forcerange="{-force:.12g} {force:.12g}"/>'
     )
     return body, actuators

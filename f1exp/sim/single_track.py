@@ -21,6 +21,7 @@ of the control period is skipped and `collision` stays True until the next step 
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Mapping
 
@@ -159,6 +160,26 @@ class SingleTrackBackend(SimBackend):
         # Keep the yaw bounded without moving the pose (f1tenth_gym wraps it too).
         self._s = s[:4] + ((s[4] + math.pi) % TWO_PI - math.pi,) + s[5:]
         return self.state
+
+    def twin(self) -> SingleTrackBackend:
+        """Another car on the same track: its own state and steering delay, sharing this one's
+        walls, LiDAR caster, controllers and model (f1exp.sim.single_track_cars)."""
+        other = copy.copy(self)
+        other.delay = SteeringDelay(self.delay.steps)
+        other._collision = False
+        return other
+
+    @property
+    def model_state(self) -> tuple:
+        """The ST model's state (x, y of the CoG, steer, v, yaw, yaw rate, slip), for `halt`."""
+        return self._s
+
+    def halt(self, state: tuple | None = None) -> None:
+        """Put the car at rest in `state` (a state tuple this car had, e.g. before a step: a
+        car-car contact undoes its move), or where it is: as a wall contact stops it."""
+        s = self._s if state is None else state
+        beta, _ = self.model.kinematic_slip_and_yaw_rate(s[2], 0.0)
+        self._s = (s[0], s[1], s[2], 0.0, s[4], 0.0, beta)
 
     def scan(self) -> np.ndarray:
         x, y, _, _, yaw, _, _ = self._s

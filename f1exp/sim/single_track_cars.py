@@ -1,0 +1,75 @@
+"""sim=single_track with several cars: independent single-track dynamics on shared walls.
+
+Each car is a SingleTrackBackend twin (its own state and steering delay; walls, caster and
+model shared). Per step every car advances its control period alone (wall contacts as for one
+car), then the footprints are tested against each other at the period's end (f1exp.sim.cars,
+separating axes). The model has no contact forces, so a car at fault in a car-car contact is put
+back at its pose from the start of the step, at rest: it cannot drive through the other car,
+which goes on. (At the period's end only: cars closing faster than a footprint's length per
+control period, 14 m/s at 25 Hz, could pass through each other unseen.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from f1exp.sim.base import CarState
+from f1exp.sim.cars import Contact, car_contacts, footprint_corners, lower_to_rectangles
+from f1exp.sim.fleet import Fleet
+from f1exp.sim.single_track import SingleTrackBackend
+
+
+class SingleTrackCars(Fleet):
+    def __init__(self, first: SingleTrackBackend, count: int, fault_speed: float) -> None:
+        self.cars = [first, *(first.twin() for _ in range(count - 1))]
+        self.count, self.control_dt = count, first.control_dt
+        self.footprint = first.vehicle.footprint
+        self.lidar = first.rays.lidar
+        self._angles = self.lidar.angles()
+        self._contacts: list[list[Contact]] = [[] for _ in self.cars]
+        self.fault_speed = float(fault_speed)
+
+    def reset(self, poses: Sequence, speeds: Sequence[float] | None = None) -> list[CarState]:
+        speeds = [0.0] * self.count if speeds is None else list(speeds)
+        if len(poses) != self.count or len(speeds) != self.count:
+            raise ValueError(f"a reset needs {self.count} poses and speeds (race.cars)")
+        states = [car.reset(p, speed=s) for car, p, s in zip(self.cars, poses, speeds, strict=True)]
+        self._contacts = self._find_contacts(states)
+        return states
+
+    def step(self, commands: Sequence[tuple[float, float]]) -> list[CarState]:
+        if len(commands) != self.count:
+            raise ValueError(f"a step needs {self.count} (steer, speed) commands (race.cars)")
+        before = [car.model_state for car in self.cars]
+        states = [car.step(*c) for car, c in zip(self.cars, commands, strict=True)]
+        self._contacts = self._find_contacts(states)
+        for i, found in enumerate(self._contacts):
+            if any(c.cause == "car" and c.at_fault for c in found):
+                self.cars[i].halt(before[i])
+                states[i] = self.cars[i].state
+        return states
+
+    def scan(self, car: int) -> np.ndarray:
+        ranges = self.cars[car].scan()
+        others = [c.pose for k, c in enumerate(self.cars) if k != car]
+        corners = footprint_corners(self.footprint, np.array(others))
+        return lower_to_rectangles(ranges, self.lidar, self.cars[car].pose, corners, self._angles)
+
+    def state(self, car: int) -> CarState:
+        return self.cars[car].state
+
+    def contacts(self, car: int) -> list[Contact]:
+        return list(self._contacts[car])
+
+    def set_vehicle(self, car: int, vehicle) -> None:
+        self.cars[car].set_vehicle(vehicle)
+
+    def _find_contacts(self, states: list[CarState]) -> list[list[Contact]]:
+        poses = np.array([s.pose for s in states])
+        found = car_contacts(self.footprint, poses, [s.speed for s in states], self.fault_speed)
+        for car, hits in zip(self.cars, found, strict=True):
+            if car.collision:
+                hits.insert(0, Contact("wall"))
+        return found
