@@ -8,6 +8,7 @@ defaults:
   - vehicle: f1tenth
   - randomize: none
   - env: default
+  - race: default
   - reward: progress
   - agent: dreamer
   - model: cpu

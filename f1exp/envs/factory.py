@@ -38,10 +38,19 @@ def build_track(track_cfg: DictConfig, seed: int | None = None):
 
 
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
+    kwargs = race_env_kwargs(cfg, render_mode)
+    sim_factory = kwargs.pop("sim_factory")
+    return RaceEnv(sim_factory=lambda t: sim_factory(track=t), **kwargs)
+
+
+def race_env_kwargs(cfg: DictConfig, render_mode: str | None = None, track=None) -> dict:
+    """RaceEnv's arguments from the config (`track`: already built, else from cfg.track), with
+    `sim_factory` the sim partial (vehicle and lidar bound, track= to come): build_env's, and
+    each car's of the multi-car env (f1exp.envs.multi_car)."""
     env_cfg = cfg.env
     lidar = build_lidar(env_cfg)
     vehicle = instantiate(cfg.vehicle)
-    track = build_track(cfg.track)
+    track = build_track(cfg.track) if track is None else track
     sim_factory = partial(instantiate(cfg.sim), vehicle=vehicle, lidar=lidar)
     terms = {name: instantiate(term) for name, term in cfg.reward.terms.items()}
     rules = EpisodeRules(
@@ -64,9 +73,9 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
         raise ValueError(
             f"env.lidar.downsample={downsample} must divide env.lidar.beams={lidar.beams}"
         )
-    return RaceEnv(
+    return dict(
         track=track,
-        sim_factory=lambda t: sim_factory(track=t),
+        sim_factory=sim_factory,
         lidar=lidar,
         downsample=downsample,
         actions=build_actions(env_cfg),

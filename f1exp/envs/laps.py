@@ -20,11 +20,13 @@ class LapCounter:
         self.wrong_way_distance = wrong_way_distance
         self.reset(0.0)
 
-    def reset(self, s: float, t: float = 0.0) -> None:
+    def reset(self, s: float, t: float = 0.0, distance: float = 0.0) -> None:
+        """Start at s, time t, having driven `distance` (m; negative: a grid slot behind the
+        start line, so that laps complete at the line)."""
         self.s = s
         self.t = t
-        self.distance = 0.0  # m driven along the track since reset, signed
-        self.best = 0.0
+        self.distance = distance  # m driven along the track since reset, signed
+        self.best = distance
         self.lap_times: list[float] = []
         self._lap_start = t
 

@@ -151,6 +151,17 @@ class RaceEnv(gym.Env):
     # -- gymnasium API -------------------------------------------------------------------------
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        pose, speed = self._start(seed, options)
+        return self._started(self.sim.reset(pose, speed=speed))
+
+    def step(self, action):
+        action, (steer, speed) = self._command(action)
+        return self._stepped(self.sim.step(steer, speed), action)
+
+    # -- reset and step around the simulator's (the multi-car env steps all cars at once) -----
+
+    def _start(self, seed: int | None, options: dict | None) -> tuple[np.ndarray, float]:
+        """A reset up to the simulator's: the episode's seed, track and domain; (pose, speed)."""
         pose, speed = check_reset_options(
             options, self.rules.start_speed, self.rules.max_start_speed
         )
@@ -165,7 +176,10 @@ class RaceEnv(gym.Env):
             if self.rules.start_mode == "random":
                 s0 = float(self.np_random.uniform(0.0, self.track.length))
             pose = self.track.pose_at(s0, self.rules.start_lateral)
-        state = self.sim.reset(pose, speed=speed)
+        return pose, speed
+
+    def _started(self, state: CarState):
+        """The rest of a reset, the car placed at `state`: (observation, info)."""
         self.nonfinite_actions = 0
         self.t = 0.0
         self.steps = 0
@@ -177,12 +191,14 @@ class RaceEnv(gym.Env):
         self._last_scan = scan
         return self._observe(state, scan), self._info(state, scan, collision=False)
 
-    def step(self, action):
+    def _command(self, action) -> tuple[np.ndarray, tuple[float, float]]:
+        """(the cleaned action, the (steer, speed) targets the simulator gets now)."""
         a0, a1, replaced = self.actions.clean(action)
         self.nonfinite_actions += replaced
-        action = np.array([a0, a1], dtype=np.float32)
-        steer, speed = self.delay(self.actions.command(a0, a1))
-        state = self.sim.step(steer, speed)
+        return np.array([a0, a1], dtype=np.float32), self.delay(self.actions.command(a0, a1))
+
+    def _stepped(self, state: CarState, action: np.ndarray):
+        """The rest of a step, the simulator having moved the car to `state`."""
         dt = self.sim.control_dt
         self.t += dt
         self.steps += 1

@@ -1,0 +1,187 @@
+"""Head to head: several cars on one track as a PettingZoo ParallelEnv.
+
+Each car (agent `car_0` on pole, `car_1`, ...) is driven through a RaceEnv of its own (the same
+action and observation spaces, action scaling, reward terms, lap counting, episode ends, info
+keys and domain randomisation as `make_env`'s), whose simulator is that car's view of one
+shared fleet (f1exp.sim.fleet): the fleet steps all cars at once, and every car's LiDAR sees the
+others' bodies. On top of RaceEnv's rules, the race's (conf/race/default.yaml, RaceRules):
+
+- start: the cars on a staggered grid behind the start line (env.start.s), lap counting from
+  the line (a car's first lap includes its run up to it; a car placed by the `poses` option
+  starts at its signed distance from the line, within half a lap);
+- car-car contact: reported per car in info["contacts"] (each {cause, other, at_fault}; wall
+  contacts too); race.contact decides what it does to the car at fault: `end` terminates its
+  episode, `penalty` takes race.contact_penalty off its reward (info["reward_terms"]
+  ["car_contact"]), `none` nothing. Wall contacts end a car's episode as RaceEnv's collisions
+  do (env.terminate_on_collision);
+- position: info["position"], 1 for the car with the most laps driven from the line;
+- a car whose episode ended leaves `agents` and stands where it is (target speed 0), an
+  obstacle to the others, until the next reset.
+
+Reset options: {"poses": [[x, y, yaw], ...]} places the cars exactly there instead of the grid
+(others are warned of and ignored: PettingZoo's API test passes some).
+Seeds: car k's RaceEnv is seeded seed + k (its LiDAR noise and domain draws).
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Any
+
+import numpy as np
+from pettingzoo import ParallelEnv
+
+from f1exp.envs.race_env import RaceEnv
+from f1exp.envs.race_rules import RaceRules, race_order
+from f1exp.sim.fleet import Fleet
+
+RESET_OPTIONS = ("poses",)
+
+
+class MultiCarEnv(ParallelEnv):
+    metadata = {"name": "f1exp_race_v0", "render_modes": []}
+
+    def __init__(self, seats: list[RaceEnv], fleet: Fleet, rules: RaceRules) -> None:
+        self.seats, self.fleet, self.rules = seats, fleet, rules
+        self.possible_agents = [f"car_{k}" for k in range(len(seats))]
+        self.agents: list[str] = []
+        self.render_mode = None
+        self.track = seats[0].track
+        self._index = {agent: k for k, agent in enumerate(self.possible_agents)}
+
+    def observation_space(self, agent: str):
+        return self.seats[self._index[agent]].observation_space
+
+    def action_space(self, agent: str):
+        return self.seats[self._index[agent]].action_space
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        line = self._start_line(seed)
+        poses = self._start_poses(options, line)
+        starts = [
+            seat._start(None if seed is None else seed + k, {"pose": pose})
+            for k, (seat, pose) in enumerate(zip(self.seats, poses, strict=True))
+        ]
+        states = self.fleet.reset([p for p, _ in starts], [v for _, v in starts])
+        self.agents = list(self.possible_agents)
+        observations, infos = {}, {}
+        half = 0.5 * self.track.length
+        for agent, seat, state in zip(self.agents, self.seats, states, strict=True):
+            observations[agent], _ = seat._started(state)
+            # Laps count from the line: a car starts the distance it stands from it (signed,
+            # within half a lap), a grid slot's distance behind it.
+            distance = (seat.laps.s - line + half) % self.track.length - half
+            seat.laps.reset(seat.laps.s, seat.t, distance=distance)
+            infos[agent] = seat._info(state, seat._last_scan, collision=False)
+        self._add_race_info(infos)
+        return observations, infos
+
+    def step(self, actions: dict[str, Any]):
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"step needs an action for every car still racing, missing {missing}")
+        chosen, commands = {}, []
+        for agent, seat in zip(self.possible_agents, self.seats, strict=True):
+            if agent in self.agents:
+                chosen[agent], command = seat._command(actions[agent])
+            else:
+                command = (0.0, 0.0)  # out of the race: stands where it stopped
+            commands.append(command)
+        states = self.fleet.step(commands)
+        out = ({}, {}, {}, {}, {})
+        for agent in self.agents:
+            k = self._index[agent]
+            results = self.seats[k]._stepped(states[k], chosen[agent])
+            for part, value in zip(out, results, strict=True):
+                part[agent] = value
+        observations, rewards, terminations, truncations, infos = out
+        for agent in self.agents:
+            if self._at_fault(self._index[agent]):
+                if self.rules.contact == "end":
+                    terminations[agent], truncations[agent] = True, False
+                elif self.rules.contact == "penalty":
+                    rewards[agent] -= self.rules.contact_penalty
+                    infos[agent]["reward_terms"]["car_contact"] = -self.rules.contact_penalty
+        self._add_race_info(infos)
+        self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self):
+        return None
+
+    def close(self) -> None:
+        self.fleet.close()
+
+    # -- helpers -------------------------------------------------------------------------------
+
+    def _start_line(self, seed: int | None) -> float:
+        """The start line's s: env.start.s, or drawn along the track (env.start.mode=random)."""
+        rules = self.seats[0].rules
+        if rules.start_mode == "random":
+            return float(np.random.default_rng(seed).uniform(0.0, self.track.length))
+        return rules.start_s
+
+    def _start_poses(self, options: dict | None, line: float) -> list[np.ndarray]:
+        options = {} if options is None else dict(options)
+        unknown = sorted(set(options) - set(RESET_OPTIONS))
+        if unknown:  # PettingZoo's API test passes some: a warning, not an error
+            warnings.warn(
+                f"ignoring unknown reset option(s) {unknown}: the one option is 'poses' "
+                "([[x, y, yaw], ...])",
+                stacklevel=3,
+            )
+        if "poses" not in options:
+            return self.rules.grid(self.track, line)
+        poses = [np.asarray(p, dtype=np.float64) for p in options["poses"]]
+        if len(poses) != len(self.seats):
+            raise ValueError(f"reset option 'poses' needs {len(self.seats)} poses (race.cars)")
+        return poses
+
+    def _at_fault(self, k: int) -> bool:
+        return any(c.cause == "car" and c.at_fault for c in self.fleet.contacts(k))
+
+    def _add_race_info(self, infos: dict[str, dict]) -> None:
+        positions = race_order([seat.laps.progress for seat in self.seats])
+        for agent, info in infos.items():
+            k = self._index[agent]
+            info["position"] = positions[k]
+            info["contacts"] = [c.as_dict() for c in self.fleet.contacts(k)]
+
+
+def build_parallel_env(cfg) -> MultiCarEnv:
+    """The multi-car env from the composed config (the one make_env composes)."""
+    from f1exp.envs.factory import build_track, race_env_kwargs
+    from f1exp.sim.fleet import build_fleet
+
+    if cfg.env.new_track_each_episode:
+        raise ValueError(
+            "env.new_track_each_episode is not supported by the multi-car env (its cars share "
+            "one track): set it false"
+        )
+    rules = RaceRules.from_config(cfg.race)
+    track = build_track(cfg.track)
+    kwargs = [race_env_kwargs(cfg, track=track) for _ in range(rules.cars)]
+    first = kwargs[0]
+    fleet = build_fleet(
+        cfg.sim,
+        track=track,
+        vehicle=first["vehicle"],
+        lidar=first["lidar"],
+        cars=rules.cars,
+        fault_speed=rules.fault_speed,
+    )
+    seats = []
+    for k, kw in enumerate(kwargs):
+        kw.pop("sim_factory")
+        seats.append(RaceEnv(sim_factory=lambda _track, k=k: fleet.car(k), **kw))
+    return MultiCarEnv(seats, fleet, rules)
+
+
+def make_parallel_env(*overrides: str, **choices) -> MultiCarEnv:
+    """The trainer's config, composed, as a multi-car PettingZoo ParallelEnv (race.cars cars,
+    two by default): `f1exp.make_parallel_env("sim=single_track", "race.cars=3")`. Keyword
+    arguments choose config groups, as for make_env."""
+    from f1exp.config import compose
+
+    groups = [f"{group}={option}" for group, option in choices.items()]
+    return build_parallel_env(compose([*groups, *overrides]))

@@ -1,0 +1,104 @@
+"""The multi-car ParallelEnv: PettingZoo's API test, the grid, the contact rules, race order."""
+
+import math
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test
+
+import f1exp
+from f1exp.envs.race_rules import race_order
+
+RACE_ENV_KEYS = {
+    "pose", "speed", "scan", "progress", "total_progress", "lap", "lap_times", "collision",
+    "wrong_way", "time", "nonfinite_actions", "domain",
+}  # fmt: skip
+FAST = ("sim=single_track", "track=oval", "env.lidar.noise_std=0")
+FULL, SLOWEST = np.array([0.0, 1.0]), np.array([0.0, -1.0])  # straight at v_max / v_min
+
+
+def test_the_default_env_is_two_cars_and_passes_the_pettingzoo_api_test():
+    env = f1exp.make_parallel_env()
+    assert env.possible_agents == ["car_0", "car_1"]
+    with pytest.warns(UserWarning, match="unknown reset option"):
+        parallel_api_test(env, num_cycles=50)
+    single = f1exp.make_env()
+    assert env.observation_space("car_1") == single.observation_space
+    assert env.action_space("car_0") == single.action_space
+
+
+def test_cars_start_on_a_staggered_grid_behind_the_line_in_race_order():
+    env = f1exp.make_parallel_env(*FAST, "race.cars=3")
+    _, infos = env.reset(seed=0)
+    track, length = env.track, env.track.length
+    for k, agent in enumerate(env.possible_agents):
+        info = infos[agent]
+        assert RACE_ENV_KEYS <= set(info)
+        behind = 0.5 + 1.5 * k  # conf/race/default.yaml grid
+        s, lateral, _ = track.project(info["pose"][:2])
+        assert (float(s) - (length - behind)) == pytest.approx(0.0, abs=1e-6)
+        assert float(lateral) == pytest.approx(0.3 if k % 2 == 0 else -0.3, abs=1e-6)
+        assert info["total_progress"] == pytest.approx(-behind / length)
+        assert info["position"] == k + 1
+        assert info["contacts"] == []
+
+
+def test_race_order_follows_progress_ties_by_grid_slot():
+    assert race_order([0.2, 1.1, -0.1]) == [2, 1, 3]
+    assert race_order([0.5, 0.5]) == [1, 2]
+
+
+def crash(rule, **more):
+    """car_0 at full speed into car_1 crawling 4 m ahead: (the steps' results, the env)."""
+    env = f1exp.make_parallel_env(*FAST, f"race.contact={rule}", *more.get("overrides", ()))
+    poses = [env.track.pose_at(2.0), env.track.pose_at(6.0)]
+    env.reset(seed=0, options={"poses": poses})
+    steps = []
+    for _ in range(75):  # 3 s: the 3.42 m gap closes within 1.5 s
+        steps.append(env.step({a: FULL if a == "car_0" else SLOWEST for a in env.agents}))
+        if steps[-1][4]["car_0"]["contacts"]:
+            break
+    return steps, env
+
+
+def test_contact_end_ends_the_race_of_the_car_at_fault_only():
+    steps, env = crash("end")
+    _, rewards, terminations, truncations, infos = steps[-1]
+    assert infos["car_0"]["contacts"] == [{"cause": "car", "other": 1, "at_fault": True}]
+    assert infos["car_1"]["contacts"] == [{"cause": "car", "other": 0, "at_fault": False}]
+    assert terminations == {"car_0": True, "car_1": False}
+    assert env.agents == ["car_1"]
+    assert not infos["car_0"]["collision"]  # not a wall
+    # The retired car stands; the other races on past nothing.
+    out = env.step({"car_1": FULL})
+    assert set(out[0]) == {"car_1"}
+
+
+def test_contact_penalty_costs_the_car_at_fault_and_races_on():
+    steps, clean = crash("penalty", overrides=["race.contact_penalty=2.5"])
+    _, rewards, terminations, _, infos = steps[-1]
+    assert infos["car_0"]["reward_terms"]["car_contact"] == -2.5
+    others = sum(v for k, v in infos["car_0"]["reward_terms"].items() if k != "car_contact")
+    assert rewards["car_0"] == pytest.approx(others - 2.5)
+    assert "car_contact" not in infos["car_1"]["reward_terms"]
+    assert terminations == {"car_0": False, "car_1": False}
+
+
+def test_contact_none_only_reports_it():
+    steps, env = crash("none")
+    _, _, terminations, _, infos = steps[-1]
+    assert infos["car_0"]["contacts"][0]["at_fault"]
+    assert terminations == {"car_0": False, "car_1": False}
+    assert "car_contact" not in infos["car_0"]["reward_terms"]
+
+
+def test_each_car_sees_the_other_on_its_lidar():
+    env = f1exp.make_parallel_env(*FAST, "env.lidar.beams=1081", "env.lidar.downsample=1")
+    me = env.track.pose_at(2.0)
+    yaw = me[2]
+    # the other car's body centre 3 m ahead of car_0's sensor, end on
+    centre = me[:2] + (0.275 + 3.0) * np.array([math.cos(yaw), math.sin(yaw)])
+    other = [*(centre - 0.1651 * np.array([math.cos(yaw), math.sin(yaw)])), yaw]
+    _, infos = env.reset(seed=0, options={"poses": [me, other]})
+    assert infos["car_0"]["scan"][540] == pytest.approx(3.0 - 0.29, abs=1e-9)
+    assert infos["car_0"]["position"] == 2  # behind the other car
