@@ -21,7 +21,7 @@ EXTRA = {
 }
 NEEDS_SHARED = {("track", "csv"), ("track", "circuit")}
 # Hand-written drivers: built from their config alone (dreamer needs a checkpoint).
-DRIVERS = ("ftg", "wall_follow", "pure_pursuit")
+DRIVERS = ("ftg", "ftg_traffic", "wall_follow", "pure_pursuit")
 # Nested groups merged into their parent's node are overridden with their package.
 OVERRIDE = {"track/geometry": "track/geometry@track"}
 

@@ -1,0 +1,43 @@
+"""GiveWay (agent=ftg_traffic) behind a slower car: follows where the road is too narrow to pass,
+passes where it is wide, and never runs into it; plain follow-the-gap does run into it."""
+
+import pytest
+from omegaconf import OmegaConf
+
+import f1exp
+from f1exp.agents.build import make_policy, policy_context
+from f1exp.config import compose
+
+RACE = ("sim=single_track", "track=oval", "env.lidar.noise_std=0", "race.contact=none")
+NARROW, WIDE = "track.width=1.0", "track.width=2.2"  # two 0.31 m cars side by side need ~0.9 m
+
+
+def race(agent, road, steps=300):
+    """car_0 (agent) starts 4 m behind car_1 (FTG at about 1 m/s): (car_0's steps in contact
+    with car_1, car_0's final race position)."""
+    overrides = (*RACE, road)
+    env = f1exp.make_parallel_env(*overrides)
+    context = policy_context(compose(list(overrides)), env.observation_space("car_0"))
+    fast = make_policy(compose([*overrides, f"agent={agent}"]).agent.policy, context)
+    ftg = compose([*overrides, "agent=ftg"]).agent.policy
+    slow = make_policy(OmegaConf.merge(ftg, {"speed_max": 1.2, "speed_min": 1.0}), context)
+    track = env.track
+    obs, _ = env.reset(seed=0, options={"poses": [track.pose_at(1.0), track.pose_at(5.0)]})
+    touching = 0
+    for _ in range(steps):
+        obs, _, _, _, infos = env.step(
+            {"car_0": fast.act(obs["car_0"]), "car_1": slow.act(obs["car_1"])}
+        )
+        assert env.agents == ["car_0", "car_1"]  # nobody leaves the road
+        touching += any(c["cause"] == "car" for c in infos["car_0"]["contacts"])
+    return touching, infos["car_0"]["position"]
+
+
+def test_plain_follow_the_gap_runs_into_a_slower_car_it_cannot_pass():
+    touching, _ = race("ftg", NARROW)
+    assert touching > 0
+
+
+@pytest.mark.parametrize(("road", "position"), [(NARROW, 2), (WIDE, 1)])
+def test_give_way_follows_or_passes_without_contact(road, position):
+    assert race("ftg_traffic", road) == (0, position)
