@@ -44,7 +44,12 @@ class Contact:
 def footprint_corners(footprint: Footprint, poses: np.ndarray) -> np.ndarray:
     """World corners (cars, 4, 2), counter-clockwise, of the footprints at base_link poses."""
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
-    return np.stack([footprint.corners(p) for p in poses]) if len(poses) else np.zeros((0, 4, 2))
+    hl, hw, ahead = 0.5 * footprint.length, 0.5 * footprint.width, footprint.center_offset
+    local = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]]) + [ahead, 0.0]
+    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    x = poses[:, :1] + c * local[:, 0] - s * local[:, 1]
+    y = poses[:, 1:2] + s * local[:, 0] + c * local[:, 1]
+    return np.stack([x, y], axis=-1)
 
 
 def rectangles_touch(a: np.ndarray, b: np.ndarray) -> bool:
@@ -70,12 +75,13 @@ def drives_into(
 
 
 def car_contacts(
-    footprint: Footprint, poses: np.ndarray, speeds, fault_speed: float
+    footprint: Footprint, poses: np.ndarray, speeds, fault_speed: float, corners=None
 ) -> list[list[Contact]]:
     """Per car, its contacts with the other cars at these base_link poses and signed speeds
-    (velocity taken along the heading), each with its fault."""
+    (velocity taken along the heading), each with its fault; `corners`: the footprints at the
+    poses, if the caller has them."""
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
-    corners = footprint_corners(footprint, poses)
+    corners = footprint_corners(footprint, poses) if corners is None else corners
     centres = corners.mean(axis=1)
     velocity = np.asarray(speeds, dtype=np.float64)[:, None] * np.column_stack(
         [np.cos(poses[:, 2]), np.sin(poses[:, 2])]

@@ -49,13 +49,13 @@ class SingleTrackCars(Fleet):
             if any(c.cause == "car" and c.at_fault for c in found):
                 self.cars[i].halt(before[i])
                 states[i] = self.cars[i].state
+                self._corners[i] = footprint_corners(self.footprint, states[i].pose)[0]
         return states
 
     def scan(self, car: int) -> np.ndarray:
         ranges = self.cars[car].scan()
-        others = [c.pose for k, c in enumerate(self.cars) if k != car]
-        corners = footprint_corners(self.footprint, np.array(others))
-        return lower_to_rectangles(ranges, self.lidar, self.cars[car].pose, corners, self._angles)
+        others = np.delete(self._corners, car, axis=0)
+        return lower_to_rectangles(ranges, self.lidar, self.cars[car].pose, others, self._angles)
 
     def state(self, car: int) -> CarState:
         return self.cars[car].state
@@ -68,7 +68,10 @@ class SingleTrackCars(Fleet):
 
     def _find_contacts(self, states: list[CarState]) -> list[list[Contact]]:
         poses = np.array([s.pose for s in states])
-        found = car_contacts(self.footprint, poses, [s.speed for s in states], self.fault_speed)
+        self._corners = footprint_corners(self.footprint, poses)  # the scans' too
+        found = car_contacts(
+            self.footprint, poses, [s.speed for s in states], self.fault_speed, self._corners
+        )
         for car, hits in zip(self.cars, found, strict=True):
             if car.collision:
                 hits.insert(0, Contact("wall"))
