@@ -25,7 +25,7 @@ class CarState:
 
 
 class SimBackend(ABC):
-    """A simulator of one car on one track.
+    """A simulator of one car on one track (several cars: f1exp.sim.fleet.Fleet).
 
     `step` advances one control period (`control_dt` seconds) holding the commanded target
     steering angle (rad) and target speed (m/s); the backend's low-level controllers (steering
