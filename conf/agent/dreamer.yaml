@@ -3,8 +3,9 @@
 # The train ratio (replayed steps per env step) is trainer.train_ratio; f1exp.dreamer.Ratio turns
 # it into updates: train_ratio / (replay.batch x replay.length) per env step.
 name: dreamer
-learner:                # what f1exp-train trains (the trainer adds obs_space, act_space, device)
-  _target_: f1exp.dreamer.agent.DreamerAgent
+learner:                # what f1exp-train trains: the learner protocol (f1exp/learners/protocol.py);
+                        # the trainer adds cfg, obs_space, act_space, device
+  _target_: f1exp.dreamer.learner.DreamerLearner
   _partial_: true
 policy:                 # what f1exp-eval and f1exp-drive drive with: the checkpoint's agent
   _target_: f1exp.dreamer.policy.DreamerPolicy.from_checkpoint

@@ -2,8 +2,7 @@
 
 Trainer API
 -----------
-    agent = build_agent(cfg, obs_space, act_space, device)   # the learner agent.learner names
-                                                              # (cfg: agent / model / encoder)
+    agent = build_agent(cfg, obs_space, act_space, device)   # cfg: agent / model / encoder
     print(param_summary(agent))                               # world model / actor / critic
     state = agent.initial_state(num_envs)
     action, state = agent.policy(obs, state, is_first, explore=True)
@@ -38,8 +37,10 @@ a DreamerV3 CNN from cnn.py); their configs read ${env.lidar} and ${model.cnn_de
 `decoder` node (`encoder/decoder=scan|image`) names the reconstruction (decoders.py,
 lidar_decoders.py).
 
-Checkpoints (checkpoint.py): written atomically, read with errors naming the file; `DreamerPolicy`
-(policy.py) drives with a checkpoint's agent one observation at a time.
+The trainer drives all this through the learner protocol (f1exp/learners/protocol.py):
+`DreamerLearner` (learner.py, named by agent.learner) holds the agent, its replay and its Ratio.
+Checkpoints use f1exp/checkpoint.py; `DreamerPolicy` (policy.py) drives with a checkpoint's
+agent one observation at a time.
 
 Replay (f1exp.dreamer.replay): `Replay.from_config(cfg.agent.replay, obs_space, act_space,
 num_envs)`, `replay.add(step)` with every batch field above shaped (num_envs, ...),
@@ -48,10 +49,12 @@ updates due now. Both have state_dict() / load_state_dict() for checkpoints.
 """
 
 from .agent import DreamerAgent, PolicyState, build_agent, param_summary
+from .learner import DreamerLearner
 from .replay import Ratio, Replay
 
 __all__ = [
     "DreamerAgent",
+    "DreamerLearner",
     "PolicyState",
     "build_agent",
     "param_summary",

@@ -12,7 +12,6 @@ from typing import Any, NamedTuple
 import gymnasium as gym
 import numpy as np
 import torch
-from hydra.utils import instantiate
 from torch import nn
 
 from .behavior import ActorCritic
@@ -320,13 +319,9 @@ def build_agent(
     act_space: gym.spaces.Box,
     device: torch.device | str = "cpu",
 ) -> DreamerAgent:
-    """The learner `agent.learner` names (conf/agent/dreamer.yaml), for a root config with
-    `agent`, `model` and `encoder` nodes."""
-    learner = node(cfg, "agent").get("learner")
-    if learner is None:
-        raise KeyError("agent.learner is missing: this agent has nothing to train")
-    factory = instantiate(learner)
-    return factory(obs_space=obs_space, act_space=act_space, cfg=cfg, device=device)
+    """DreamerV3's agent for a root config with `agent`, `model` and `encoder` nodes (the
+    learner protocol's adapter, f1exp/dreamer/learner.py, adds its replay and schedule)."""
+    return DreamerAgent(obs_space, act_space, cfg, device)
 
 
 def param_summary(agent: DreamerAgent) -> str:

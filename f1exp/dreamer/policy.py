@@ -77,17 +77,21 @@ class DreamerPolicy(Policy):
         import torch
         from omegaconf import OmegaConf
 
+        from f1exp.checkpoint import (
+            CONTRACT_KEYS,
+            CheckpointError,
+            check_compatible,
+            load_checkpoint,
+        )
+
         from .agent import build_agent
-        from .checkpoint import CheckpointError, check_compatible, load_checkpoint
 
         if path is None:
             raise ValueError("agent=dreamer needs checkpoint=PATH (a file written by f1exp-train)")
         device = torch.device(context.device)
         payload = load_checkpoint(Path(path), map_location=str(device))
         saved = OmegaConf.create(payload["config"])
-        keys = ("lidar.beams", "lidar.fov", "lidar.max_range", "lidar.downsample")
-        keys += ("action", "speed_scale")
-        check_compatible(saved.env, context.env, Path(path), keys=keys, prefix="env.")
+        check_compatible(saved.env, context.env, Path(path), keys=CONTRACT_KEYS, prefix="env.")
         act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         agent = build_agent(saved, context.observation_space, act_space, device)
         try:

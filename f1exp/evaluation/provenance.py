@@ -10,8 +10,8 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from f1exp.checkpoint import saved_config
 from f1exp.config import REPO_ROOT
-from f1exp.dreamer.checkpoint import saved_config
 
 # The parts of the config a checkpoint brings with it: overriding them cannot change its agent.
 CHECKPOINT_NODES = ("agent", "model", "encoder")

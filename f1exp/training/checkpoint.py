@@ -1,5 +1,7 @@
-"""The trainer's checkpoint: the agent, the replay, the counters and the RNG states, with the
-config the run trains with, in one file written atomically (f1exp.dreamer.checkpoint)."""
+"""The trainer's checkpoint: the learner's state ("agent": networks, optimisers; "replay": its
+replay or rollout and its schedule), the counters and the RNG states, with the config the run
+trains with, in one file written atomically (f1exp/checkpoint.py). Any learner of the learner
+protocol (f1exp/learners/protocol.py)."""
 
 from __future__ import annotations
 
@@ -9,17 +11,13 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from f1exp.dreamer.checkpoint import (
+from f1exp.checkpoint import (
+    CONTRACT_KEYS,
     CheckpointError,
     check_compatible,
     load_checkpoint,
     save_checkpoint,
 )
-
-# What a checkpoint's weights assume of the env: a run started from them (init_from) must see
-# the same observations and act on the same actions.
-CONTRACT_KEYS = ("lidar.beams", "lidar.fov", "lidar.max_range", "lidar.downsample")
-CONTRACT_KEYS += ("action", "speed_scale")
 
 
 @dataclass
@@ -30,29 +28,29 @@ class Counters:
     seconds: float = 0.0  # wall-clock time spent training, over every session of the run
 
 
-def save_run(path: Path, cfg: DictConfig, agent, replay, ratio, counters: Counters) -> None:
+def save_run(path: Path, cfg: DictConfig, learner, counters: Counters) -> None:
     import torch
 
     save_checkpoint(
         path,
         {
             "config": OmegaConf.to_container(cfg, resolve=True),
-            "agent": agent.state_dict(),
-            "replay": replay.state_dict(),
-            "counters": {**asdict(counters), "ratio": ratio.state_dict()},
+            "agent": learner.state_dict(),
+            "replay": learner.run_state(),
+            "counters": asdict(counters),
             "rng": {"python": random.getstate(), "torch": torch.get_rng_state()},
         },
     )
 
 
-def save_best(path: Path, cfg: DictConfig, agent, counters: Counters, evaluation: dict) -> None:
+def save_best(path: Path, cfg: DictConfig, learner, counters: Counters, evaluation: dict) -> None:
     """The weights of the best evaluation so far (no replay, no optimiser state: a policy to
     race, not a run to continue), loadable by f1exp-eval and f1exp-drive like checkpoint.pt."""
     save_checkpoint(
         path,
         {
             "config": OmegaConf.to_container(cfg, resolve=True),
-            "agent": agent.state_dict(with_optimizer=False),
+            "agent": learner.state_dict(with_optimizer=False),
             "counters": asdict(counters),
             "evaluation": {k: v for k, v in evaluation.items() if v is not None},
         },
@@ -64,14 +62,16 @@ def load_run(run_dir: Path) -> dict:
     return load_checkpoint(Path(run_dir) / "checkpoint.pt")
 
 
-def restore_run(payload: dict, agent, replay, ratio) -> Counters:
-    """Put the saved state back into the freshly built agent, replay and ratio."""
+def restore_run(payload: dict, learner) -> Counters:
+    """Put the saved state back into the freshly built learner."""
     import torch
 
-    agent.load_state_dict(payload["agent"])
-    replay.load_state_dict(payload["replay"])
+    learner.load_state_dict(payload["agent"])
     saved = payload["counters"]
-    ratio.load_state_dict(saved["ratio"])
+    run_state = payload["replay"]
+    if "ratio" in saved:  # before the learner protocol: DreamerV3's ratio among the counters
+        run_state = {"replay": run_state, "ratio": saved["ratio"]}
+    learner.load_run_state(run_state)
     random.setstate(payload["rng"]["python"])
     torch.set_rng_state(payload["rng"]["torch"])
     return Counters(
@@ -80,7 +80,7 @@ def restore_run(payload: dict, agent, replay, ratio) -> Counters:
     )
 
 
-def init_weights(path: Path, cfg: DictConfig, agent) -> dict:
+def init_weights(path: Path, cfg: DictConfig, learner) -> dict:
     """Start a new run from the weights of `path` (init_from=CHECKPOINT: fine-tuning, or a run
     whose replay was lost): the modules are loaded; the optimiser, the update counter and the
     replay start fresh. Refused, naming the key, when the checkpoint was trained on other
@@ -88,10 +88,14 @@ def init_weights(path: Path, cfg: DictConfig, agent) -> dict:
     payload = load_checkpoint(Path(path))
     saved = OmegaConf.create(payload["config"])
     check_compatible(saved.env, cfg.env, Path(path), keys=CONTRACT_KEYS, prefix="env.")
-    weights = {k: v for k, v in payload["agent"].items() if k != "optimizer"}
-    weights.update(updates=0, nonfinite_skips=0)  # a new run counts its own updates
+    ours, theirs = cfg.agent.learner.get("_target_"), saved.agent.learner.get("_target_")
+    if ours != theirs:
+        raise CheckpointError(
+            f"init_from={path}: its weights are agent={saved.agent.get('name')} "
+            f"({theirs}), this run trains agent={cfg.agent.get('name')} ({ours})"
+        )
     try:
-        agent.load_state_dict(weights)
+        learner.load_weights(payload["agent"])
     except (RuntimeError, KeyError) as e:  # another model size or encoder
         raise CheckpointError(
             f"init_from={path}: its weights do not fit this agent (was it trained with other "

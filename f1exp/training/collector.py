@@ -1,8 +1,9 @@
-"""Acting in the training envs: one batched policy call for N envs, every step into the replay.
+"""Acting in the training envs: one batched learner call for N envs, every step to the learner.
 
-Replay convention (as danijar/dreamerv3): step t stores obs_t, the reward that arrived with
-obs_t, is_first_t, is_terminal_t, and the action chosen at obs_t. The env that ended its episode
-at step t resets on step t + 1 (next-step autoreset) and its obs there is marked is_first.
+Step convention (f1exp/learners/protocol.py, as danijar/dreamerv3): step t holds obs_t, the
+reward that arrived with obs_t, is_first_t, is_terminal_t, and the action chosen at obs_t. The
+env that ended its episode at step t resets on step t + 1 (next-step autoreset) and its obs
+there is marked is_first.
 """
 
 from __future__ import annotations
@@ -20,11 +21,8 @@ class Collector:
     """`make_prefill()` gives one prefill policy per env; `send` / `receive` split a step so
     worker envs step while the trainer updates."""
 
-    def __init__(self, envs, agent, replay, device, make_prefill: Callable[[], Policy], seed: int):
-        import torch
-
-        self.torch = torch
-        self.envs, self.agent, self.replay, self.device = envs, agent, replay, device
+    def __init__(self, envs, learner, make_prefill: Callable[[], Policy], seed: int):
+        self.envs, self.learner = envs, learner
         n = envs.num_envs
         self.prefill = [make_prefill() for _ in range(n)]
         self.obs, info = envs.reset(seed=seed)
@@ -32,26 +30,17 @@ class Collector:
         self.is_first = np.ones(n, bool)
         self.is_terminal = np.zeros(n, bool)
         self.done = np.zeros(n, bool)  # ended at the last step: resets on the next one
-        self.state = agent.initial_state(n)
-        self.used_agent = False
         self.infos = [[self._row(info, i)] for i in range(n)]  # each env's episode so far
         self.returns = np.zeros(n)
 
     def send(self, use_agent: bool) -> None:
-        """Choose every env's action, store the transition, and start the step: worker envs
-        step from here until `receive`, so the trainer can update in between."""
-        torch = self.torch
+        """Choose every env's action, give the step to the learner, and start the step: worker
+        envs step from here until `receive`, so the trainer can update in between."""
         if use_agent:
-            if not self.used_agent:  # the agent takes over mid-episode: start its state afresh
-                self.state = self.agent.initial_state(self.envs.num_envs)
-                self.used_agent = True
-            obs = {k: torch.as_tensor(v, device=self.device) for k, v in self.obs.items()}
-            first = torch.as_tensor(self.is_first, device=self.device)
-            action, self.state = self.agent.policy(obs, self.state, first, explore=True)
-            action = action.detach().cpu().numpy().astype(np.float32)
+            action = np.asarray(self.learner.act(self.obs, self.is_first), np.float32)
         else:
             action = np.stack([self._prefill_act(i) for i in range(self.envs.num_envs)])
-        self.replay.add(
+        self.learner.observe(
             {
                 **self.obs,
                 "action": action,

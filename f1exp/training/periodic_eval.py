@@ -1,4 +1,5 @@
-"""Evaluation during training: the current agent, deterministic, on a configurable set of tracks.
+"""Evaluation during training: the learner's current policy (learner.policy()), deterministic,
+on a configurable set of tracks.
 
 `trainer.eval.tracks` names them: `train` (the training track), the name of any conf/track/
 option (e.g. `oval`), `NAME@SEED` for a seeded option with track.seed=SEED (held-out procedural
@@ -15,7 +16,6 @@ import numpy as np
 from omegaconf import DictConfig
 
 from f1exp.config import compose
-from f1exp.dreamer.policy import DreamerPolicy
 from f1exp.envs.factory import build_env
 from f1exp.evaluation import evaluation_config, run_episode, summarize
 
@@ -40,7 +40,7 @@ def track_config(name: str, cfg: DictConfig) -> DictConfig:
 
 
 class PeriodicEvaluator:
-    def __init__(self, cfg: DictConfig, agent, device, run_dir: Path) -> None:
+    def __init__(self, cfg: DictConfig, learner, run_dir: Path) -> None:
         ev = cfg.trainer.eval
         base = evaluation_config(cfg)
         base.eval.laps = int(ev.laps)
@@ -52,7 +52,7 @@ class PeriodicEvaluator:
             c.env.new_track_each_episode = False
             c.randomize = compose(["randomize=none"]).randomize
             self.envs[str(name)] = build_env(c)
-        self.policy = DreamerPolicy(agent, device, explore=False)
+        self.learner = learner
         self.episodes = int(ev.episodes)
         self.seed = int(cfg.seed)
         self.run_dir = run_dir
@@ -65,10 +65,9 @@ class PeriodicEvaluator:
         from f1exp.sim.render import render_topdown
 
         every, first = [], {}
+        policy = self.learner.policy()  # the networks as they are now
         for k, (name, env) in enumerate(self.envs.items()):
-            results = [
-                run_episode(env, self.policy, seed=self.seed + i) for i in range(self.episodes)
-            ]
+            results = [run_episode(env, policy, seed=self.seed + i) for i in range(self.episodes)]
             every += results
             summary = summarize(results)
             self._log("eval" if k == 0 else f"eval_{name}", summary, step, logger)

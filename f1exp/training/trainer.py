@@ -1,6 +1,7 @@
-"""The training loop: act in N envs with one batched policy call, store the steps, run as many
-updates as the train ratio says, log, evaluate, checkpoint. `resume=RUN_DIR` continues a run
-(its step counter, replay, optimiser and TensorBoard curves) from RUN_DIR/checkpoint.pt.
+"""The training loop over any learner (f1exp/learners/protocol.py): act in N envs with one
+batched learner call, give it the steps, run the updates its schedule says are due, log,
+evaluate, checkpoint. `resume=RUN_DIR` continues a run (its step counter, replay, optimiser and
+TensorBoard curves) from RUN_DIR/checkpoint.pt.
 """
 
 from __future__ import annotations
@@ -70,9 +71,9 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     import torch
 
     from f1exp.agents.build import make_policy, policy_context
-    from f1exp.dreamer import Ratio, Replay, build_agent, param_summary
     from f1exp.envs.vector import make_vector_env
     from f1exp.evaluation.record import better
+    from f1exp.learners.protocol import build_learner
     from f1exp.training.checkpoint import (
         Counters,
         init_weights,
@@ -94,55 +95,52 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     train_env_cfg.env.start.mode = t.start_mode
     envs = make_vector_env(train_env_cfg, int(t.num_envs), str(t.workers))
     obs_space = envs.single_observation_space
-    agent = build_agent(cfg, obs_space, envs.single_action_space, device)
-    replay = Replay.from_config(
-        cfg.agent.replay, obs_space, envs.single_action_space, envs.num_envs, seed=int(cfg.seed)
-    )
-    ratio = Ratio(float(t.train_ratio), int(cfg.agent.replay.batch * cfg.agent.replay.length))
-    log.info(param_summary(agent))
+    learner = build_learner(cfg, obs_space, envs.single_action_space, device)
+    log.info(learner.summary())
 
     counters = Counters()
     origin = None  # init_from: the weights this run started from
     if saved is not None:
-        counters = restore_run(saved, agent, replay, ratio)
+        counters = restore_run(saved, learner)
         log.info(
             "resumed %s at env step %d (%d updates)", cfg.resume, counters.step, counters.updates
         )
     elif cfg.init_from is not None:
-        origin = init_weights(Path(cfg.init_from), cfg, agent)
+        origin = init_weights(Path(cfg.init_from), cfg, learner)
         log.info(
             "initialised from %s (trained %d env steps, %d updates); replay and optimiser fresh",
             origin["path"],
             origin["env_steps"],
             origin["updates"],
         )
-    compute = agent.resolve_compute()  # agent.compute_dtype: auto probes here (logged)
+    texts = learner.start()  # after a resume: a choice the checkpoint kept (logged)
 
     logger = instantiate(cfg.logger)(
         run_dir=run_dir, total_steps=int(t.steps), start_step=counters.step
     )
     logger.config(cfg)
-    logger.text("compute_dtype", compute.line(), counters.step)
-    hparams = {**hyperparameters(cfg), **compute.hparams()}
+    for tag, text in texts.items():
+        logger.text(tag, text, counters.step)
+    hparams = {**hyperparameters(cfg), **learner.hparams()}
     prefill = policy_context(cfg, obs_space, rng=np.random.default_rng(int(cfg.seed)))
+    # an on-policy learner acts from the first step: it cannot learn from another's actions
+    prefill_steps = int(t.prefill_steps) if learner.learns_off_policy else 0
     collector = Collector(
         envs,
-        agent,
-        replay,
-        device,
+        learner,
         lambda: make_policy(cfg.prefill, prefill),
         seed=int(cfg.seed) + counters.step,
     )
-    evaluator = PeriodicEvaluator(cfg, agent, device, run_dir)
+    evaluator = PeriodicEvaluator(cfg, learner, run_dir)
     log_due = Every(int(t.log_every), counters.step)
     eval_due = Every(int(t.eval_every), counters.step)
     checkpoint_due = Every(int(t.checkpoint_every), counters.step)
     checkpoint_timer = EveryMinutes(t.checkpoint_minutes)
-    best = None  # the best evaluation so far: its agent is best.pt
+    best = None  # the best evaluation so far: its learner's weights are best.pt
 
     def checkpoint() -> None:
         counters.seconds = training_seconds()
-        save_run(run_dir / "checkpoint.pt", cfg, agent, replay, ratio, counters)
+        save_run(run_dir / "checkpoint.pt", cfg, learner, counters)
         checkpoint_timer.last = checkpoint_timer.clock()
 
     def evaluate(step: int) -> dict:
@@ -151,7 +149,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         if better(summary, best):
             best = summary
             counters.seconds = training_seconds()  # best.pt's own time, not the last checkpoint's
-            save_best(run_dir / "best.pt", cfg, agent, counters, summary)
+            save_best(run_dir / "best.pt", cfg, learner, counters, summary)
         return summary
 
     first_lap_step = None
@@ -165,14 +163,14 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     with StopOnSignal(list(t.stop_signals), float(t.second_ctrl_c_after)) as stop:
         try:
             while counters.step < int(t.steps) and not stop:
-                explore = counters.step >= int(t.prefill_steps)
+                explore = counters.step >= prefill_steps
                 collector.send(use_agent=explore)  # worker envs step during the updates below
                 counters.step += int(t.num_envs)
                 step = counters.step
-                if len(replay) >= int(t.train_after):
-                    for _ in range(ratio(step)):
-                        logger.accumulate(agent.train_step(replay.sample(device)))
-                        counters.updates += 1
+                done = learner.update(step)
+                for metrics in done.metrics:
+                    logger.accumulate(metrics)
+                counters.updates += done.count
                 for ep in collector.receive():
                     counters.episodes += 1
                     logger.scalar("episode/return", ep.reward, step)
@@ -226,7 +224,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         "updates": counters.updates,
         "first_lap_step": first_lap_step,
         **final,
-        "compute": compute.state(),  # run.json: what auto chose, and the probe's figures
+        **learner.record(),  # run.json: e.g. DreamerV3's compute dtype, what auto chose
         **({"init_from": origin} if origin else {}),
     }
 
@@ -317,8 +315,10 @@ def _original_overrides(run_dir: Path) -> list[str]:
 
 
 def hyperparameters(cfg: DictConfig) -> dict:
-    """The group choices (encoder=..., model=...) and main numbers of this run."""
+    """The group choices (agent=..., encoder=...) and the seed of this run; the learner adds its
+    own main numbers (learner.hparams())."""
     choices = HydraConfig.get().runtime.choices if HydraConfig.initialized() else {}
-    out = {g: str(choices.get(g)) for g in ("track", "sim", "reward", "model", "encoder")}
-    out.update(train_ratio=float(cfg.trainer.train_ratio), seed=int(cfg.seed))
+    groups = ("agent", "track", "sim", "reward", "model", "encoder")
+    out = {g: str(choices.get(g)) for g in groups}
+    out.update(seed=int(cfg.seed))
     return out
