@@ -19,6 +19,9 @@ defaults:
   - optional ros: default
   - hydra: default
   - optional experiments: null
+  # a preset's settings for one agent (experiments/agents/PRESET_AGENT.yaml, e.g. smoke_sac):
+  # what only that learner has (its buffer, its batch) sized for the preset
+  - optional experiments/agents: ${experiments}_${agent}
   - optional sweeps: null
 
 seed: 0

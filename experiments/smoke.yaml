@@ -1,6 +1,7 @@
 # @package _global_
 # A tiny end-to-end run: every part of the trainer once, in about a minute on 2 cores.
 # f1exp-train experiments=smoke: prefill, updates, evaluation, checkpoint, TensorBoard.
+# The agent's own small settings: experiments/agents/smoke_<agent>.yaml (conf/config.yaml).
 defaults:
   - override /track: oval
   - override /sim: single_track
@@ -24,13 +25,3 @@ env:
   time_limit: 8.0
 eval:
   time_limit: 8.0
-agent:
-  compile: false   # its ~300 updates would wait longer for the compiler than they take
-  compute_dtype: float32  # what auto takes for these small eager updates, without its probe
-                          # (seconds of a one-minute run; tests/dreamer/test_dtype_probe.py)
-  replay:
-    batch: 4
-    length: 16
-    capacity: 10000
-  opt:
-    warmup: 10

@@ -20,7 +20,8 @@ EXTRA = {
     ("encoder/decoder", "image"): ["encoder=cnn_polar"],
 }
 NEEDS_SHARED = {("track", "csv"), ("track", "circuit")}
-# Hand-written drivers: built from their config alone (dreamer needs a checkpoint).
+# Hand-written drivers: built from their config alone (learned agents need a checkpoint: their
+# learner is built instead).
 DRIVERS = ("ftg", "wall_follow", "pure_pursuit")
 # Nested groups merged into their parent's node are overridden with their package.
 OVERRIDE = {"track/geometry": "track/geometry@track"}
@@ -72,12 +73,14 @@ def test_option_composes_and_instantiates(group, option, tmp_path):
         context = policy_context(cfg, space(cfg), rng=np.random.default_rng(0))
         action = make_policy(cfg.prefill, context).act(space(cfg).sample())
         assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
-    elif top in ("model", "encoder", "agent"):
-        from f1exp.dreamer import build_agent
+    elif top in ("model", "encoder", "agent"):  # a learner (agent=dreamer's for model, encoder)
+        from f1exp.learners.protocol import build_learner
 
         act = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-        agent = build_agent(cfg, space(cfg), act, torch.device("cpu"))
-        assert sum(p.numel() for p in agent.parameters()) > 0
+        learner = build_learner(cfg, space(cfg), act, torch.device("cpu"))
+        assert "parameters" in learner.summary()
+        action = learner.policy().act(space(cfg).sample())
+        assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
     elif top == "logger":
         logger = instantiate(cfg.logger)(run_dir=tmp_path, total_steps=10)
         logger.scalar("test/value", 1.0, 0)

@@ -1,0 +1,157 @@
+"""stable-baselines3's off-policy learners (SAC) behind the learner protocol: SB3's networks,
+losses and replay buffer; f1exp's loop collects. `agent=sac` (conf/agent/sac.yaml).
+
+Every step of every env becomes a transition (obs_{t-1}, a_{t-1}, r_t, obs_t, terminal_t) in
+SB3's replay, the prefill policy's included; a step that begins an episode closes none (the
+action at the final observation is never carried out). A time-limit cut is not terminal: the
+critic bootstraps from the final observation. Updates: `updates_per_env_step` gradient steps per
+env step over all envs (fractions carried over), once trainer.train_after transitions are
+stored.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import torch
+
+from f1exp.learners.protocol import Updates
+
+from .sb3_model import (
+    build_model,
+    load_model_state,
+    model_state,
+    numpy_rng_state,
+    param_count,
+    set_numpy_rng_state,
+    take_metrics,
+)
+from .sb3_policy import SB3Policy
+
+BUFFER_ARRAYS = ("actions", "rewards", "dones", "timeouts")
+
+
+class OffPolicyLearner:
+    learns_off_policy = True
+
+    def __init__(self, cfg, obs_space, act_space, device) -> None:
+        self.name = str(cfg.agent.name)
+        self.device = torch.device(device)
+        self.model = build_model(cfg, obs_space, act_space, self.device)
+        self.rate = float(cfg.agent.updates_per_env_step)
+        if self.rate < 0:
+            raise ValueError(f"agent.updates_per_env_step must be >= 0, got {self.rate}")
+        self.train_after = int(cfg.trainer.train_after)
+        self.last = None  # the previous step: (obs, action), per env
+        self.stored = 0  # transitions added
+        self.seen = 0  # env steps the schedule has counted
+        self.due = 0.0  # gradient steps due, the fraction carried over
+
+    def act(self, obs: Mapping[str, np.ndarray], is_first: np.ndarray) -> np.ndarray:
+        action, _ = self.model.policy.predict(dict(obs), deterministic=False)
+        return np.asarray(action, np.float32)
+
+    def observe(self, step: Mapping[str, np.ndarray]) -> None:
+        obs = {k: np.array(step[k], np.float32) for k in self.model.observation_space.spaces}
+        if self.last is not None:
+            last_obs, last_action = self.last
+            buffer = self.model.replay_buffer
+            for i in np.flatnonzero(~np.asarray(step["is_first"], bool)):
+                buffer.add(
+                    {k: v[i : i + 1] for k, v in last_obs.items()},
+                    {k: v[i : i + 1] for k, v in obs.items()},
+                    last_action[i : i + 1],
+                    np.asarray(step["reward"][i : i + 1], np.float32),
+                    np.asarray(step["is_terminal"][i : i + 1], np.float32),
+                    [{}],
+                )
+                self.stored += 1
+        self.last = (obs, np.array(step["action"], np.float32))
+
+    def update(self, env_steps: int) -> Updates:
+        new, self.seen = env_steps - self.seen, env_steps
+        if self.stored < self.train_after:
+            return Updates(0, [])
+        self.due += new * self.rate
+        steps = int(self.due)
+        if steps == 0:
+            return Updates(0, [])
+        self.due -= steps
+        self.model.train(gradient_steps=steps, batch_size=int(self.model.batch_size))
+        return Updates(steps, [take_metrics(self.model)])
+
+    def policy(self) -> SB3Policy:
+        return SB3Policy(self.model, self.device)
+
+    def start(self) -> dict[str, str]:
+        return {}
+
+    def summary(self) -> str:
+        return f"{self.name} (stable-baselines3) parameters: {param_count(self.model):,}"
+
+    def hparams(self) -> dict:
+        m = self.model
+        return {
+            "learning_rate": float(m.learning_rate),
+            "batch_size": int(m.batch_size),
+            "gamma": float(m.gamma),
+            "updates_per_env_step": self.rate,
+        }
+
+    def record(self) -> dict:
+        return {}
+
+    def state_dict(self, with_optimizer: bool = True) -> dict:
+        return model_state(self.model, with_optimizer)
+
+    def load_state_dict(self, state: Mapping) -> None:
+        load_model_state(self.model, state)
+
+    def load_weights(self, state: Mapping) -> None:
+        load_model_state(self.model, state, weights_only=True)
+
+    def run_state(self) -> dict:
+        """SB3's replay (its filled part), the last step and the schedule."""
+        b = self.model.replay_buffer
+        n = b.buffer_size if b.full else b.pos
+
+        def filled(array):
+            return torch.from_numpy(np.ascontiguousarray(array[:n]))
+
+        last_obs, last_action = self.last if self.last is not None else ({}, None)
+        return {
+            "observations": {k: filled(v) for k, v in b.observations.items()},
+            "next_observations": {k: filled(v) for k, v in b.next_observations.items()},
+            **{name: filled(getattr(b, name)) for name in BUFFER_ARRAYS},
+            "pos": int(b.pos),
+            "full": bool(b.full),
+            "last_obs": {k: torch.from_numpy(v) for k, v in last_obs.items()},
+            "last_action": None if last_action is None else torch.from_numpy(last_action),
+            "stored": self.stored,
+            "seen": self.seen,
+            "due": self.due,
+            "numpy_rng": numpy_rng_state(),
+        }
+
+    def load_run_state(self, state: Mapping) -> None:
+        b = self.model.replay_buffer
+        n = len(state["rewards"])
+        if n > b.buffer_size:
+            raise ValueError(
+                f"the checkpoint's replay holds {n} transitions, more than this run's "
+                f"agent.algorithm.buffer_size={b.buffer_size}"
+            )
+        for key, value in state["observations"].items():
+            b.observations[key][:n] = value.numpy()
+        for key, value in state["next_observations"].items():
+            b.next_observations[key][:n] = value.numpy()
+        for name in BUFFER_ARRAYS:
+            getattr(b, name)[:n] = state[name].numpy()
+        b.pos, b.full = int(state["pos"]), bool(state["full"])
+        if state["last_action"] is not None:
+            obs = {k: v.numpy() for k, v in state["last_obs"].items()}
+            self.last = (obs, state["last_action"].numpy())
+        self.stored, self.seen = int(state["stored"]), int(state["seen"])
+        self.due = float(state["due"])
+        set_numpy_rng_state(state["numpy_rng"])
