@@ -1,0 +1,206 @@
+"""Every learner behind the learner protocol (f1exp/learners/protocol.py): driven by the trainer
+on the smoke preset, its state round-tripped through a checkpoint file, its weights taken by
+init_from, its best.pt evaluated by f1exp-eval."""
+
+import json
+import subprocess
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+from f1exp.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from f1exp.config import compose
+from f1exp.learners.protocol import Learner, build_learner
+from f1exp.sensors.observation import observation_space
+
+ACT = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+SB3 = ("sac", "ppo")
+
+
+def smoke_overrides(agent, *overrides):
+    return ["experiments=smoke", f"agent={agent}", "trainer.torch_threads=1", *overrides]
+
+
+def smoke(agent, *overrides):
+    return compose(smoke_overrides(agent, *overrides))
+
+
+def space(cfg):
+    return observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+
+
+def drive(learner, cfg, steps, rng, start=0):
+    """`steps` vector-env steps of random observations and rewards, episodes ending now and
+    then (terminal or cut), with the learner acting and updating as the trainer has it."""
+    n, obs_space = int(cfg.trainer.num_envs), space(cfg)
+    is_first, is_terminal = np.ones(n, bool), np.zeros(n, bool)
+    for t in range(start, start + steps):
+        obs = {k: rng.uniform(0, 1, (n, *s.shape)).astype(np.float32)
+               for k, s in obs_space.spaces.items()}  # fmt: skip
+        action = learner.act(obs, is_first)
+        assert action.shape == (n, 2) and np.all(np.abs(action) <= 1.0)
+        reward = np.where(is_first, 0.0, rng.normal(size=n)).astype(np.float32)
+        step = {"action": action, "reward": reward, "is_first": is_first,
+                "is_terminal": is_terminal}  # fmt: skip
+        learner.observe({**obs, **step})
+        learner.update((t + 1) * n)
+        ended = is_terminal | (rng.uniform(size=n) < 0.05)  # a crash or a time-limit cut
+        is_first, is_terminal = ended & ~is_first, (rng.uniform(size=n) < 0.05) & ~ended
+
+
+def weights(learner):
+    return {k: v.clone() for k, v in learner.state_dict()["policy"].items()}
+
+
+@pytest.mark.parametrize("agent", SB3)
+def test_a_checkpoint_round_trip_continues_with_the_same_weights_and_buffer(agent, tmp_path):
+    """Save the learner (networks, optimisers, buffer, schedule) to a checkpoint file, read it
+    back weights-only into a fresh learner: both then make the same updates."""
+    cfg = smoke(agent, "trainer.train_after=20")
+    torch.manual_seed(0)
+    first = build_learner(cfg, space(cfg), ACT, "cpu")
+    assert isinstance(first, Learner)
+    drive(first, cfg, 100, np.random.default_rng(0))
+    assert first.state_dict()["updates"] > 0
+    path = tmp_path / "learner.pt"
+    save_checkpoint(path, {"config": {}, "agent": first.state_dict(), "counters": {},
+                           "replay": first.run_state()})  # fmt: skip
+    payload = load_checkpoint(path)
+    second = build_learner(cfg, space(cfg), ACT, "cpu")
+    second.load_state_dict(payload["agent"])
+    second.load_run_state(payload["replay"])
+    before = weights(first)
+    assert all(torch.equal(before[k], v) for k, v in weights(second).items())
+    rng_state = torch.get_rng_state()
+    drive(first, cfg, 70, np.random.default_rng(1), start=100)
+    torch.set_rng_state(rng_state)
+    payload_rng = payload["replay"]["numpy_rng"]
+    from f1exp.learners.sb3_model import set_numpy_rng_state
+
+    set_numpy_rng_state(payload_rng)  # the draws the first learner made after its save
+    drive(second, cfg, 70, np.random.default_rng(1), start=100)
+    after = weights(first)
+    assert not all(torch.equal(before[k], v) for k, v in after.items())  # it did learn on
+    assert all(torch.equal(after[k], v) for k, v in weights(second).items())
+
+
+def test_init_from_refuses_another_learners_weights(tmp_path):
+    from omegaconf import OmegaConf
+
+    from f1exp.training.checkpoint import init_weights
+
+    sac = smoke("sac")
+    learner = build_learner(sac, space(sac), ACT, "cpu")
+    path = tmp_path / "sac.pt"
+    config = OmegaConf.to_container(sac, resolve=True)
+    save_checkpoint(path, {"config": config, "agent": learner.state_dict(), "counters": {}})
+    dreamer = smoke("dreamer")
+    with pytest.raises(CheckpointError, match="agent=sac"):
+        init_weights(path, dreamer, build_learner(dreamer, space(dreamer), ACT, "cpu"))
+    again = build_learner(sac, space(sac), ACT, "cpu")
+    assert init_weights(path, sac, again)["env_steps"] == 0
+    assert all(torch.equal(learner.state_dict()["policy"][k], v)
+               for k, v in again.state_dict()["policy"].items())  # fmt: skip
+
+
+def train(cfg, run_dir):
+    from f1exp.training.trainer import train as run
+
+    return run(cfg, run_dir)
+
+
+SHORT = ["trainer.steps=200", "trainer.prefill_steps=100", "trainer.eval_every=200",
+         "trainer.checkpoint_every=200", "trainer.train_after=50"]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "agent",
+    ["sac", pytest.param("ppo", marks=pytest.mark.integration),
+     pytest.param("dreamer", marks=pytest.mark.integration)],
+)  # fmt: skip
+def test_the_trainer_drives_each_learner(agent, tmp_path):
+    """A short training per learner: updates, TensorBoard losses, evaluation, best.pt."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    extra = ["agent.algorithm.n_steps=32"] if agent == "ppo" else []
+    extra += ["trainer.train_ratio=16"] if agent == "dreamer" else []
+    result = train(smoke(agent, *SHORT, *extra), tmp_path)
+    assert result["step"] == 200 and result["updates"] > 0
+    acc = EventAccumulator(str(tmp_path / "tb"))
+    acc.Reload()
+    tags = set(acc.Tags()["scalars"])
+    assert {"episode/return", "eval/progress", "perf/updates_per_s"} <= tags
+    assert any(t.startswith("loss/") for t in tags), tags
+    best = torch.load(tmp_path / "best.pt", weights_only=True)
+    assert "replay" not in best and "optimizer" not in best["agent"]
+    assert (tmp_path / "checkpoint.pt").stat().st_size > 0
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("agent", SB3)
+def test_a_resumed_sb3_run_continues_from_its_step_and_weights(agent, tmp_path):
+    """A resume at the run's own end writes back the same step, weights and buffer; one that
+    goes further (f1exp-train resume=RUN trainer.steps=300) continues the counters."""
+    extra = ["agent.algorithm.n_steps=32"] if agent == "ppo" else []
+    overrides = smoke_overrides(agent, *SHORT, *extra)
+    train(compose(overrides), tmp_path)
+    # the run's command line, as f1exp-train's Hydra records it (a resume composes it again)
+    (tmp_path / ".hydra").mkdir()
+    (tmp_path / ".hydra" / "overrides.yaml").write_text(json.dumps(overrides))
+    saved = load_checkpoint(tmp_path / "checkpoint.pt")
+    train(compose([*overrides, f"resume={tmp_path}"]), tmp_path)  # nothing left to train
+    again = load_checkpoint(tmp_path / "checkpoint.pt")
+    assert again["counters"]["step"] == saved["counters"]["step"] == 200
+    for part in ("agent", "replay"):
+        a, b = saved[part], again[part]
+        flat_a, flat_b = _flatten(a), _flatten(b)
+        assert flat_a.keys() == flat_b.keys()
+        for key, value in flat_a.items():
+            if key.startswith("numpy_rng"):
+                continue  # the final evaluation draws in between
+            assert _same(value, flat_b[key]), f"{part}.{key} changed"
+    cmd = [sys.executable, "-m", "f1exp.train", f"resume={tmp_path}", "trainer.steps=300"]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    last = load_checkpoint(tmp_path / "checkpoint.pt")["counters"]
+    assert last["step"] == 300 and last["updates"] > saved["counters"]["updates"]
+
+
+def _same(a, b) -> bool:
+    if not torch.is_tensor(a):
+        return a == b
+    if a.is_floating_point():  # a reward not yet arrived is NaN
+        return a.shape == b.shape and torch.allclose(a, b, rtol=0, atol=0, equal_nan=True)
+    return torch.equal(a, b)
+
+
+def _flatten(tree, prefix=""):
+    out = {}
+    if isinstance(tree, dict):
+        for k, v in tree.items():
+            out.update(_flatten(v, f"{prefix}{k}."))
+    elif isinstance(tree, list | tuple):
+        for i, v in enumerate(tree):
+            out.update(_flatten(v, f"{prefix}{i}."))
+    else:
+        out[prefix.rstrip(".")] = tree
+    return out
+
+
+@pytest.mark.integration
+def test_f1exp_eval_drives_a_trained_sac(tmp_path):
+    run_dir, out = tmp_path / "run", tmp_path / "eval"
+    train(smoke("sac", *SHORT), run_dir)
+    cmd = [sys.executable, "-m", "f1exp.evaluate", "agent=sac", "experiments=smoke",
+           f"checkpoint={run_dir / 'best.pt'}", "eval.episodes=1", "device=cpu",
+           "eval.render_png=false", f"hydra.run.dir={out}"]  # fmt: skip
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    results = json.loads((out / "results.json").read_text())
+    assert results["provenance"]["agent"] == "sac" and results["episodes"][0]["steps"] > 0
+    best = torch.load(run_dir / "best.pt", weights_only=True)["evaluation"]
+    # the same deterministic policy on the same track and seed: the same episode
+    assert results["summary"]["mean_progress"] == pytest.approx(best["mean_progress"], rel=1e-5)
