@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import csv
 from pathlib import Path
+from types import SimpleNamespace
 
 from omegaconf import OmegaConf
 
@@ -30,7 +31,7 @@ class NoLogger:
 
 def score(path: Path, seeds: list[int]) -> dict:
     from f1exp.agents.build import policy_context
-    from f1exp.dreamer.checkpoint import load_checkpoint
+    from f1exp.checkpoint import load_checkpoint
     from f1exp.dreamer.policy import DreamerPolicy
     from f1exp.sensors.observation import observation_space
     from f1exp.training.periodic_eval import PeriodicEvaluator
@@ -41,7 +42,8 @@ def score(path: Path, seeds: list[int]) -> dict:
     cfg.trainer.eval.episodes, cfg.trainer.eval.laps = 1, 1
     space = observation_space(int(cfg.env.lidar.beams), int(cfg.env.lidar.downsample))
     policy = DreamerPolicy.from_checkpoint(policy_context(cfg, space), path, frozen=False)
-    evaluator = PeriodicEvaluator(cfg, policy.agent, "cpu", path.parent)
+    # the evaluator asks a learner for its policy: here the snapshot's, fixed
+    evaluator = PeriodicEvaluator(cfg, SimpleNamespace(policy=lambda: policy), path.parent)
     summary = evaluator(int(payload["counters"]["step"]), NoLogger())
     return {
         "snapshot": str(path),

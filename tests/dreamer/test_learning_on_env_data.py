@@ -6,7 +6,7 @@ import torch
 
 from f1exp.agents.build import make_policy, policy_context
 from f1exp.config import compose
-from f1exp.dreamer import Replay, build_agent
+from f1exp.dreamer import DreamerLearner
 from f1exp.envs.vector import make_vector_env
 from f1exp.training.collector import Collector
 
@@ -26,14 +26,10 @@ def test_world_model_loss_falls_on_recorded_driving():
         ]
     )
     envs = make_vector_env(cfg, 2, "none")
-    agent = build_agent(cfg, envs.single_observation_space, envs.single_action_space, "cpu")
-    replay = Replay.from_config(
-        cfg.agent.replay, envs.single_observation_space, envs.single_action_space, 2, seed=0
-    )
+    learner = DreamerLearner(cfg, envs.single_observation_space, envs.single_action_space, "cpu")
+    agent, replay = learner.agent, learner.replay
     context = policy_context(cfg, envs.single_observation_space, rng=np.random.default_rng(0))
-    collector = Collector(
-        envs, agent, replay, "cpu", lambda: make_policy(cfg.prefill, context), seed=0
-    )
+    collector = Collector(envs, learner, lambda: make_policy(cfg.prefill, context), seed=0)
     for _ in range(150):  # FTG with action noise on the oval: 300 recorded env steps
         collector.send(use_agent=False)
         collector.receive()

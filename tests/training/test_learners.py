@@ -5,6 +5,7 @@ init_from, its best.pt evaluated by f1exp-eval."""
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -59,11 +60,13 @@ def weights(learner):
 def test_a_checkpoint_round_trip_continues_with_the_same_weights_and_buffer(agent, tmp_path):
     """Save the learner (networks, optimisers, buffer, schedule) to a checkpoint file, read it
     back weights-only into a fresh learner: both then make the same updates."""
-    cfg = smoke(agent, "trainer.train_after=20")
+    cfg = smoke(agent, "trainer.train_after=20", "agent.algorithm.batch_size=16")
+    if agent == "ppo":
+        cfg.agent.algorithm.n_steps = 16  # x 2 envs: an update every 32 rows
     torch.manual_seed(0)
     first = build_learner(cfg, space(cfg), ACT, "cpu")
     assert isinstance(first, Learner)
-    drive(first, cfg, 100, np.random.default_rng(0))
+    drive(first, cfg, 40, np.random.default_rng(0))
     assert first.state_dict()["updates"] > 0
     path = tmp_path / "learner.pt"
     save_checkpoint(path, {"config": {}, "agent": first.state_dict(), "counters": {},
@@ -75,13 +78,13 @@ def test_a_checkpoint_round_trip_continues_with_the_same_weights_and_buffer(agen
     before = weights(first)
     assert all(torch.equal(before[k], v) for k, v in weights(second).items())
     rng_state = torch.get_rng_state()
-    drive(first, cfg, 70, np.random.default_rng(1), start=100)
+    drive(first, cfg, 20, np.random.default_rng(1), start=40)
     torch.set_rng_state(rng_state)
     payload_rng = payload["replay"]["numpy_rng"]
     from f1exp.learners.sb3_model import set_numpy_rng_state
 
     set_numpy_rng_state(payload_rng)  # the draws the first learner made after its save
-    drive(second, cfg, 70, np.random.default_rng(1), start=100)
+    drive(second, cfg, 20, np.random.default_rng(1), start=40)
     after = weights(first)
     assert not all(torch.equal(before[k], v) for k, v in after.items())  # it did learn on
     assert all(torch.equal(after[k], v) for k, v in weights(second).items())
@@ -204,3 +207,13 @@ def test_f1exp_eval_drives_a_trained_sac(tmp_path):
     best = torch.load(run_dir / "best.pt", weights_only=True)["evaluation"]
     # the same deterministic policy on the same track and seed: the same episode
     assert results["summary"]["mean_progress"] == pytest.approx(best["mean_progress"], rel=1e-5)
+
+
+def test_the_learners_sweep_compares_every_learner_at_equal_env_steps():
+    from omegaconf import OmegaConf
+
+    sweep = OmegaConf.load(Path(__file__).resolve().parents[2] / "sweeps" / "learners.yaml")
+    params = sweep.hydra.sweeper.params
+    assert params.agent.split(",") == ["dreamer", "sac", "ppo"] and params.seed == "0,1,2"
+    for agent in params.agent.split(","):  # one budget for every learner
+        assert compose(["sweeps=learners", f"agent={agent}"]).trainer.steps == sweep.trainer.steps
