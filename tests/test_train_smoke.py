@@ -223,11 +223,16 @@ UV = os.environ.get("UV") or shutil.which("uv")  # `uv run` tells its children w
 
 @pytest.mark.integration
 @pytest.mark.parametrize(
-    ("signum", "under_uv"),
-    [(signal.SIGTERM, False), (signal.SIGINT, False), (signal.SIGINT, True)],
-    ids=["SIGTERM", "SIGINT", "ctrl_c_under_uv_run"],
+    ("signum", "under_uv", "agent"),
+    [
+        (signal.SIGTERM, False, "dreamer"),
+        (signal.SIGINT, False, "dreamer"),
+        (signal.SIGINT, True, "dreamer"),
+        (signal.SIGTERM, False, "sac"),  # the stable-baselines3 learners, their buffer included
+    ],
+    ids=["SIGTERM", "SIGINT", "ctrl_c_under_uv_run", "SIGTERM_sac"],
 )
-def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum, under_uv):
+def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum, under_uv, agent):
     """ctrl_c_under_uv_run: the README's `uv run f1exp-train` and a terminal's Ctrl-C, i.e.
     SIGINT to the whole process group, uv included (which forwards a second copy)."""
     import torch
@@ -235,8 +240,8 @@ def test_a_signal_checkpoints_and_exits_with_one_line(tmp_path, signum, under_uv
     if under_uv and UV is None:
         pytest.skip("uv is not on PATH")
     run_dir = tmp_path / "stopped"
-    cmd = train_cmd(run_dir, "trainer.steps=100000", "trainer.checkpoint_every=100",
-                    "trainer.eval_every=100")  # fmt: skip
+    cmd = train_cmd(run_dir, f"agent={agent}", "trainer.steps=100000",
+                    "trainer.checkpoint_every=100", "trainer.eval_every=100")  # fmt: skip
     if under_uv:
         cmd = [UV, "run", "--no-sync", "python", *cmd[1:]]
     proc = subprocess.Popen(
