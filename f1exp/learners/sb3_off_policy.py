@@ -1,5 +1,6 @@
-"""stable-baselines3's off-policy learners (SAC) behind the learner protocol: SB3's networks,
-losses and replay buffer; f1exp's loop collects. `agent=sac` (conf/agent/sac.yaml).
+"""stable-baselines3's off-policy learners (SAC, TD3) behind the learner protocol: SB3's
+networks, losses and replay buffer; f1exp's loop collects. `agent=sac`, `agent=td3`
+(conf/agent/sac.yaml, td3.yaml).
 
 Every step of every env becomes a transition (obs_{t-1}, a_{t-1}, r_t, obs_t, terminal_t) in
 SB3's replay, the prefill policy's included; a step that begins an episode closes none (the
@@ -49,8 +50,14 @@ class OffPolicyLearner:
         self.due = 0.0  # gradient steps due, the fraction carried over
 
     def act(self, obs: Mapping[str, np.ndarray], is_first: np.ndarray) -> np.ndarray:
+        """SAC samples its policy; a deterministic actor (TD3) explores by the algorithm's
+        action noise, one draw per env, as SB3's own collection adds it."""
         action, _ = self.model.policy.predict(dict(obs), deterministic=False)
-        return np.asarray(action, np.float32)
+        noise = self.model.action_noise
+        if noise is not None:
+            action = action + np.stack([noise() for _ in range(len(action))])
+        space = self.model.action_space
+        return np.clip(action, space.low, space.high).astype(np.float32)
 
     def observe(self, step: Mapping[str, np.ndarray]) -> None:
         obs = {k: np.array(step[k], np.float32) for k in self.model.observation_space.spaces}

@@ -18,7 +18,7 @@ from f1exp.learners.protocol import Learner, build_learner
 from f1exp.sensors.observation import observation_space
 
 ACT = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-SB3 = ("sac", "ppo")
+SB3 = ("sac", "ppo", "td3")
 
 
 def smoke_overrides(agent, *overrides):
@@ -143,7 +143,7 @@ def test_the_trainer_drives_each_learner(agent, tmp_path):
 
 
 @pytest.mark.integration
-@pytest.mark.parametrize("agent", SB3)
+@pytest.mark.parametrize("agent", ["sac", "ppo"])
 def test_a_resumed_sb3_run_continues_from_its_step_and_weights(agent, tmp_path):
     """A resume at the run's own end writes back the same step, weights and buffer; one that
     goes further (f1exp-train resume=RUN trainer.steps=300) continues the counters."""
