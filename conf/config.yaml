@@ -27,7 +27,7 @@ defaults:
 seed: 0
 # auto = CUDA when present, else CPU
 device: auto
-# checkpoint to evaluate or drive with (a learned agent: agent=dreamer | sac | ppo)
+# checkpoint to evaluate or drive with (a learned agent: agent=dreamer | sac | ppo | td3)
 checkpoint: null
 # a run directory to continue training from (f1exp-train resume=RUN_DIR)
 resume: null

@@ -1,5 +1,5 @@
-"""`f1exp-train [overrides]`: train an agent to race (agent=dreamer | sac | ppo), as configured
-in conf/.
+"""`f1exp-train [overrides]`: train an agent to race (agent=dreamer | sac | ppo | td3), as
+configured in conf/.
 
 The loop lives in f1exp/training/trainer.py; this entry point composes the config and runs it.
 `resume=RUN_DIR` keeps writing into RUN_DIR (checkpoint, TensorBoard curves).

@@ -7,7 +7,7 @@ import pytest
 
 from f1exp.config import CONFIG_ROOT
 
-ABOUT = [("f1exp.train", "train a DreamerV3 agent"), ("f1exp.evaluate", "evaluation episodes")]
+ABOUT = [("f1exp.train", "train an agent to race"), ("f1exp.evaluate", "evaluation episodes")]
 
 
 @pytest.mark.parametrize(("entry", "words"), ABOUT)
