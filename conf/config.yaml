@@ -20,12 +20,15 @@ defaults:
   - optional ros: default
   - hydra: default
   - optional experiments: null
+  # a preset's settings for one agent (experiments/agents/PRESET_AGENT.yaml, e.g. smoke_sac):
+  # what only that learner has (its buffer, its batch) sized for the preset
+  - optional experiments/agents: ${experiments}_${agent}
   - optional sweeps: null
 
 seed: 0
 # auto = CUDA when present, else CPU
 device: auto
-# checkpoint to evaluate or drive with (agent=dreamer)
+# checkpoint to evaluate or drive with (a learned agent: agent=dreamer | sac | ppo | td3)
 checkpoint: null
 # a run directory to continue training from (f1exp-train resume=RUN_DIR)
 resume: null

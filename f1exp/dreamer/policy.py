@@ -79,13 +79,10 @@ class DreamerPolicy(Policy):
         import torch
         from omegaconf import OmegaConf
 
+        from f1exp.checkpoint import CheckpointError, load_checkpoint
+        from f1exp.sensors.saved_contract import check_contract, checkpoint_contract
+
         from .agent import build_agent
-        from .checkpoint import (
-            CheckpointError,
-            check_contract,
-            checkpoint_contract,
-            load_checkpoint,
-        )
 
         if path is None:
             raise ValueError("agent=dreamer needs checkpoint=PATH (a file written by f1exp-train)")

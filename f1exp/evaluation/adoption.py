@@ -25,8 +25,8 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from f1exp.dreamer.checkpoint import saved_contract
 from f1exp.sensors.observation import ObservationContract
+from f1exp.sensors.saved_contract import saved_contract
 
 log = logging.getLogger(__name__)
 

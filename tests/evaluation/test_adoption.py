@@ -9,10 +9,11 @@ import logging
 import pytest
 from omegaconf import OmegaConf
 
+from f1exp.checkpoint import save_checkpoint
 from f1exp.config import compose
-from f1exp.dreamer.checkpoint import save_checkpoint, saved_contract
 from f1exp.evaluation.adoption import adopt_checkpoint_contract, adopt_contract, override_key
 from f1exp.sensors.observation import ObservationContract
+from f1exp.sensors.saved_contract import saved_contract
 
 
 def generalist_env():
@@ -85,7 +86,7 @@ def test_adopt_checkpoint_contract_reads_the_file_and_skips_hand_written_drivers
 
 
 def test_the_trainers_checkpoints_carry_the_contract(tmp_path):
-    from f1exp.dreamer.checkpoint import export_weights, load_checkpoint
+    from f1exp.checkpoint import export_weights, load_checkpoint
     from f1exp.training.checkpoint import Counters, save_best, save_run
 
     class State:  # stands for the agent, the replay and the ratio: only their state is saved

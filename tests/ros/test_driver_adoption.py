@@ -7,8 +7,8 @@ from __future__ import annotations
 import pytest
 from omegaconf import OmegaConf
 
+from f1exp.checkpoint import save_checkpoint
 from f1exp.config import compose
-from f1exp.dreamer.checkpoint import save_checkpoint
 from f1exp.ros import drive
 
 
