@@ -89,13 +89,16 @@ def test_the_trainers_checkpoints_carry_the_contract(tmp_path):
     from f1exp.checkpoint import export_weights, load_checkpoint
     from f1exp.training.checkpoint import Counters, save_best, save_run
 
-    class State:  # stands for the agent, the replay and the ratio: only their state is saved
+    class Learner:  # only its state is saved
         def state_dict(self, with_optimizer=True):
             return {}
 
+        def run_state(self):
+            return {}
+
     cfg = compose(["experiments=generalist"])
-    save_best(tmp_path / "best.pt", cfg, State(), Counters(), {})
-    save_run(tmp_path / "checkpoint.pt", cfg, State(), State(), State(), Counters())
+    save_best(tmp_path / "best.pt", cfg, Learner(), Counters(), {})
+    save_run(tmp_path / "checkpoint.pt", cfg, Learner(), Counters())
     export_weights(tmp_path / "checkpoint.pt", tmp_path / "agent.pt")  # what ships keeps it
     for name in ("best.pt", "checkpoint.pt", "agent.pt"):
         payload = load_checkpoint(tmp_path / name)

@@ -30,14 +30,13 @@ class Recorder:
 def test_periodic_evaluation_logs_a_gif_of_its_best_episode(tmp_path, monkeypatch):
     cfg = compose(SHORT)
     ftg = compose([*SHORT, "agent=ftg"])
-    # the learned agent's place taken by a baseline driver: the recording is what is tested
-    monkeypatch.setattr(
-        periodic_eval,
-        "DreamerPolicy",
-        lambda agent, device, explore: build_policy(ftg, agent.observation_space),
-    )
-    env = periodic_eval.build_env(cfg)  # stands in for the agent: its observation space
-    evaluator = PeriodicEvaluator(cfg, env, "cpu", tmp_path)
+    env = periodic_eval.build_env(cfg)
+
+    class Learner:  # the learner's place taken by a baseline driver: the recording is tested
+        def policy(self):
+            return build_policy(ftg, env.observation_space)
+
+    evaluator = PeriodicEvaluator(cfg, Learner(), tmp_path)
     logger = Recorder()
     evaluator(0, logger)
     frames = iio.imread(logger.gifs["eval/video"], index=None, extension=".gif")

@@ -15,7 +15,7 @@ import torch
 from f1exp.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from f1exp.config import compose
 from f1exp.learners.protocol import Learner, build_learner
-from f1exp.sensors.observation import observation_space
+from f1exp.sensors.observation import ObservationContract
 
 ACT = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
 SB3 = ("sac", "ppo", "td3")
@@ -30,7 +30,7 @@ def smoke(agent, *overrides):
 
 
 def space(cfg):
-    return observation_space(cfg.env.lidar.beams, cfg.env.lidar.downsample)
+    return ObservationContract.from_env(cfg.env).observation_space()
 
 
 def drive(learner, cfg, steps, rng, start=0):
