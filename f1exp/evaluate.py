@@ -1,9 +1,13 @@
 """`f1exp-eval agent=ftg|dreamer [checkpoint=PATH] track=...`: evaluation episodes -> results.json.
 
 Each episode starts as cfg.eval.start says (default: on the centerline at s = 0, facing along it)
-and ends after cfg.eval.laps laps, a collision, or cfg.eval.time_limit seconds. The run directory
-gets results.json ({"episodes": [...], "summary": {...}}) and one trajectory PNG per episode.
-With eval.num_envs=N (eval.workers=process for one process each) N episodes run side by side.
+and ends after cfg.eval.laps laps, a collision, driving the wrong way, or at the time limit
+(cfg.eval.time_limit s, or auto: laps x track length / cfg.eval.min_mean_speed); each record
+says which (end_reason), and an episode the clock cut short of its laps is a warning. Episode k
+runs with seed + k (env and policy alike): the same command gives the same results.json. The
+run directory gets results.json ({"provenance": {..., "seeds": [...]}, "episodes": [...],
+"summary": {...}, "end_reasons": {...}}) and one trajectory PNG per episode. With
+eval.num_envs=N (eval.workers=process for one process each) N episodes run side by side.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
     from f1exp.agents.build import device_of
     from f1exp.evaluation import evaluation_config, run_episodes, summarize
     from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
+    from f1exp.evaluation.record import end_reasons
 
     hydra = HydraConfig.get() if HydraConfig.initialized() else None
     refuse_ignored_overrides(cfg)
@@ -38,8 +43,8 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
     for k, result in enumerate(episodes):
         laps = [round(t, 2) for t in result.lap_times]
         log.info(
-            "episode %d: laps %d, lap times %s, progress %.3f, collision %s, %d steps",
-            *(k, result.laps, laps, result.progress, result.collision, result.steps),
+            "episode %d (seed %s): laps %d, lap times %s, progress %.3f, ended by %s, %d steps",
+            *(k, result.seed, result.laps, laps, result.progress, result.end_reason, result.steps),
         )
         if cfg.eval.render_png:
             from f1exp.sim.render import save_trajectory_png
@@ -47,16 +52,35 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
             title = f"{cfg.agent.name} on {track.name}: {result.laps} laps {laps} s"
             png = out_dir / f"trajectory_{k}.png"
             save_trajectory_png(track, result.trajectory, result.speeds, png, title=title)
+    warn_cut_short(episodes, int(cfg.eval.laps), "eval")
     sim = hydra.runtime.choices.get("sim") if hydra else None
     results = {
-        "provenance": provenance(cfg, sim, track.name, device),
+        "provenance": {
+            **provenance(cfg, sim, track.name, device),
+            "seeds": [e.seed for e in episodes],
+        },
         "episodes": [e.to_json() for e in episodes],
         "summary": summarize(episodes),
+        "end_reasons": end_reasons(episodes),
     }
     (out_dir / "results.json").write_text(json.dumps(results, indent=2))
     log.info("summary: %s", results["summary"])
     log.info("wrote %s", out_dir / "results.json")
     return results
+
+
+def warn_cut_short(episodes, laps: int, where: str) -> None:
+    """A warning line per episode the time limit ended before its laps: its figures are not
+    those of the laps asked for."""
+    from f1exp.evaluation.record import cut_short
+
+    for k in cut_short(episodes, laps):
+        e = episodes[k]
+        log.warning(
+            "%s episode %d: the time limit (%.1f s) ended it after %d of %d laps: raise "
+            "eval.time_limit (or lower eval.min_mean_speed with eval.time_limit=auto)",
+            *(where, k, e.time_limit or e.time, e.laps, laps),
+        )
 
 
 def _evaluate(cfg: DictConfig, out_dir: Path) -> Outcome:
@@ -65,7 +89,7 @@ def _evaluate(cfg: DictConfig, out_dir: Path) -> Outcome:
     if cfg.eval.objective not in OBJECTIVES:
         raise ValueError(f"eval.objective must be one of {OBJECTIVES}, got {cfg.eval.objective!r}")
     summary = evaluate(cfg, out_dir)["summary"]
-    value = objective(summary, str(cfg.eval.objective), float(cfg.eval.time_limit))
+    value = objective(summary, str(cfg.eval.objective), cfg.eval.time_limit)
     return Outcome(value, {"objective_name": str(cfg.eval.objective), **summary})
 
 

@@ -11,6 +11,11 @@ policy:                 # what f1exp-eval and f1exp-drive drive with: the checkp
   _partial_: true
   path: ${checkpoint}
   frozen: true          # the per-scan half as a frozen TorchScript graph (same numbers, faster); false: eager
+  # Driving (evaluation, the car): every random number from the policy's own generator, seeded
+  # with each evaluation episode's seed (f1exp/evaluation/episodes.py).
+  latent: sample        # sample (the reference: the posterior's latent is sampled) | mode (its most
+                        # likely class per variable: with action=mean, no random number at all)
+  action: mean          # mean (the actor's mean; the reference samples) | sample
 replay:
   capacity: 1000000     # stored env steps over all env streams (oldest dropped first)
   batch: 16             # sequences per update

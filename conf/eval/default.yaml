@@ -1,14 +1,17 @@
 # Evaluation episodes (f1exp-eval, and periodic evaluation during training).
 episodes: 3
 laps: 2                  # an episode ends after this many laps, a collision, or the time limit
-time_limit: 600.0        # s: two laps of the longest real circuit (550 m) at about 2 m/s
+# s, or auto: laps x the track's length / min_mean_speed, so that N laps always fit (Spa, the
+# longest real circuit at 551 m: 551 s for 2 laps at 2 m/s). An episode the limit cuts short of
+# its laps is a warning and counted (summary time_limited).
+time_limit: auto
+min_mean_speed: 2.0      # m/s: slower than this over the laps asked for is not worth waiting for
 start:                   # on the centerline at s = 0 facing along it
   mode: fixed
   s: 0.0
   lateral: 0.0
-num_envs: 1              # > 1: episodes run side by side in this many envs (episode k < num_envs
-                         # starts with seed + k as in the sequential run; later ones continue
-                         # each env's random stream)
+num_envs: 1              # > 1: episodes run side by side in this many envs (episode k runs
+                         # with seed + k, env and policy, as in the sequential run)
 workers: none            # none: those envs in this process; process: one worker process each
 render_png: true         # top-down trajectory picture per episode
 objective: progress      # what f1exp-eval returns to a sweeper: progress | lap_time (trainer.objective)

@@ -34,6 +34,11 @@ class Policy(ABC):
     def reset(self) -> None:  # noqa: B027 - stateless policies need not override it
         """Forget any recurrent state (a new episode, or a new start on the car)."""
 
+    def seed(self, seed: int) -> None:  # noqa: B027 - deterministic policies draw nothing
+        """Seed the policy's own random draws (an evaluation calls it with the episode's seed
+        before `reset`, so that the episode repeats exactly). Apart from `reset` so that every
+        driver's `reset()` keeps its signature."""
+
     def prepare(self) -> None:  # noqa: B027 - most policies have nothing to do ahead
         """Do now the part of the next `act` that needs no observation (the ROS node calls it
         after publishing, so that the next scan's answer has less to compute). Optional: `act`

@@ -149,16 +149,28 @@ class DreamerAgent:
 
     @torch.inference_mode()
     def policy_readout(
-        self, obs: Mapping[str, torch.Tensor], deter: torch.Tensor, explore: bool
+        self,
+        obs: Mapping[str, torch.Tensor],
+        deter: torch.Tensor,
+        explore: bool,
+        uniform: torch.Tensor | None = None,
+        noise: torch.Tensor | None = None,
+        sample_latent: bool = True,
     ) -> tuple[torch.Tensor, PolicyState]:
-        """The rest of `policy`, given `policy_core`'s state: encode, posterior, actor."""
+        """The rest of `policy`, given `policy_core`'s state: encode, posterior, actor.
+        `uniform` (B, stoch) draws the latent sample and `noise` (B, act_dim) the explored
+        action's, for a caller with its own seeded generator (else torch's global RNG);
+        sample_latent=False takes the posterior's most likely latent instead."""
         obs = {
             k: torch.as_tensor(obs[k], dtype=torch.float32, device=self.device)
             for k in self.wm.encoder.keys
         }
-        stoch = self.wm.rssm.obs_posterior(deter, self.wm.encoder(obs))
+        stoch = self.wm.rssm.obs_posterior(deter, self.wm.encoder(obs), sample_latent, uniform)
         mean, std = self.ac.actor.dist(self.wm.rssm.feat(deter, stoch))
-        action = mean + std * torch.randn_like(mean) if explore else mean
+        if explore:
+            action = mean + std * (torch.randn_like(mean) if noise is None else noise)
+        else:
+            action = mean
         action = action.clamp(-1.0, 1.0)
         return action, PolicyState(deter, stoch, action)
 

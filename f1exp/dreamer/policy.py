@@ -3,6 +3,10 @@
 Used by f1exp-eval, the periodic evaluation in training and the ROS 2 driver node. A policy
 loaded from a checkpoint runs its per-observation half as a frozen graph (frozen.py): same
 numbers, a third of the time per step.
+
+Its random numbers (the latent sample; the action's, when it samples one) come from its own
+torch.Generator, seeded by `seed(episode seed)` before each evaluation episode (and with 0 when
+built): an episode repeats exactly, whatever else draws from torch's global RNG.
 """
 
 from __future__ import annotations
@@ -13,27 +17,63 @@ import numpy as np
 
 from f1exp.agents.policy import Policy, PolicyContext
 
+LATENTS = ("sample", "mode")  # agent.policy.latent
+ACTIONS = ("mean", "sample")  # agent.policy.action
+
 
 class DreamerPolicy(Policy):
-    def __init__(self, agent, device, explore: bool = False, frozen_for=None) -> None:
+    def __init__(
+        self,
+        agent,
+        device,
+        explore: bool = False,
+        frozen_for=None,
+        latent: str = "sample",
+        seed: int = 0,
+    ) -> None:
         """`frozen_for`: an observation space, to run the readout as a frozen graph for it
-        (only for an agent whose weights no longer change)."""
+        (only for an agent whose weights no longer change). `explore`: sample the action
+        (else the actor's mean); `latent`: `sample` the posterior's latent (the reference) or
+        take its `mode` (no random number at all with explore=False)."""
         import torch
 
         from .agent import PolicyState
 
+        if latent not in LATENTS:
+            raise ValueError(f"agent.policy.latent must be one of {LATENTS}, got {latent!r}")
         self.torch = torch
         self._state = PolicyState
         self.agent = agent
         self.device = device
         self.explore = explore
+        self.sample_latent = latent == "sample"
+        self.generator = torch.Generator(device="cpu")  # drawn on the CPU: the same on any device
+        self.seed(seed)
+        self._uniform_shape = (1, agent.wm.rssm.stoch)
+        self._noise_shape = (1, agent.act_dim)
         self._keys = list(agent.wm.encoder.keys)
         self._readout = None
         if frozen_for is not None:
             from .frozen import frozen_readout
 
-            self._readout = frozen_readout(agent, frozen_for, explore)
+            self._readout = frozen_readout(agent, frozen_for, explore, self.sample_latent)
+            # what the graph's unused random inputs get (it reads them only when it samples)
+            self._unused_uniform = torch.zeros(self._uniform_shape, device=device)
+            self._unused_noise = torch.zeros(self._noise_shape, device=device)
         self.reset()
+
+    def seed(self, seed: int) -> None:
+        self.generator.manual_seed(int(seed))
+
+    def _draws(self):
+        """This step's (uniform, noise) from the policy's generator (None where not drawn)."""
+        torch, gen = self.torch, self.generator
+        uniform = noise = None
+        if self.sample_latent:
+            uniform = torch.rand(self._uniform_shape, generator=gen).to(self.device)
+        if self.explore:
+            noise = torch.randn(self._noise_shape, generator=gen).to(self.device)
+        return uniform, noise
 
     def reset(self) -> None:
         self.state = self.agent.initial_state(1)
@@ -51,31 +91,48 @@ class DreamerPolicy(Policy):
         torch = self.torch
         self.prepare()
         deter, self._next_deter = self._next_deter, None
+        uniform, noise = self._draws()
         if self._readout is None:
             batch = {
                 k: torch.as_tensor(np.asarray(v, np.float32)[None], device=self.device)
                 for k, v in obs.items()
             }
-            action, self.state = self.agent.policy_readout(batch, deter, explore=self.explore)
+            action, self.state = self.agent.policy_readout(
+                batch, deter, self.explore, uniform, noise, self.sample_latent
+            )
         else:
             inputs = [
                 torch.from_numpy(np.asarray(obs[k], np.float32)[None]).to(self.device)
                 for k in self._keys
             ]
+            uniform = self._unused_uniform if uniform is None else uniform
+            noise = self._unused_noise if noise is None else noise
             with torch.inference_mode():
-                action, stoch = self._readout(deter, *inputs)
+                action, stoch = self._readout(deter, uniform, noise, *inputs)
             self.state = self._state(deter, stoch, action)
         self.first = False
         return action[0].detach().cpu().numpy().astype(np.float32)
 
     @classmethod
-    def from_checkpoint(cls, context: PolicyContext, path, frozen: bool = True) -> DreamerPolicy:
+    def from_checkpoint(
+        cls,
+        context: PolicyContext,
+        path,
+        frozen: bool = True,
+        latent: str = "sample",
+        action: str = "mean",
+    ) -> DreamerPolicy:
         """The agent saved by f1exp-train (the checkpoint carries its own config), on
         context.device; refused if it was trained on other observations or actions than
-        context.env gives. `frozen` (agent.policy.frozen): its readout as a frozen graph."""
+        context.env gives. `frozen` (agent.policy.frozen): its readout as a frozen graph;
+        `latent` (agent.policy.latent): sample | mode; `action` (agent.policy.action): the
+        actor's mean or a sample of it."""
         import gymnasium as gym
         import torch
         from omegaconf import OmegaConf
+
+        if action not in ACTIONS:
+            raise ValueError(f"agent.policy.action must be one of {ACTIONS}, got {action!r}")
 
         from .agent import build_agent
         from .checkpoint import CheckpointError, check_compatible, load_checkpoint
@@ -94,4 +151,10 @@ class DreamerPolicy(Policy):
             agent.load_state_dict(payload["agent"])
         except (RuntimeError, KeyError) as e:
             raise CheckpointError(f"checkpoint {path} does not fit this agent: {e}") from e
-        return cls(agent, device, frozen_for=context.observation_space if frozen else None)
+        return cls(
+            agent,
+            device,
+            explore=action == "sample",
+            frozen_for=context.observation_space if frozen else None,
+            latent=latent,
+        )

@@ -292,11 +292,17 @@ class RSSM(nn.Module):
         )
 
     def obs_posterior(
-        self, deter: torch.Tensor, tokens: torch.Tensor, sample: bool = True
+        self,
+        deter: torch.Tensor,
+        tokens: torch.Tensor,
+        sample: bool = True,
+        uniform: torch.Tensor | None = None,
     ) -> torch.Tensor:
-        """The observation half: z_t ~ q(z_t | h_t, x_t) (paper eq. 1, encoder), one-hot."""
+        """The observation half: z_t ~ q(z_t | h_t, x_t) (paper eq. 1, encoder), one-hot; the
+        sample from `uniform` (B, stoch) when given (a seeded caller), else from torch's RNG;
+        sample=False: the most likely class of each variable."""
         post = self.posterior_probs(deter, self.post_tokens(tokens))
-        return (sample_onehot(post) if sample else mode_onehot(post)).to(deter.dtype)
+        return (sample_onehot(post, uniform) if sample else mode_onehot(post)).to(deter.dtype)
 
     def img_step(self, deter: torch.Tensor, stoch: torch.Tensor, action: torch.Tensor):
         """One prior step: no observation is read (what `compile` compiles)."""

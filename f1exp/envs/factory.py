@@ -8,7 +8,7 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig
 
 from f1exp.envs.actions import ActionScaler
-from f1exp.envs.race_env import EpisodeRules, RaceEnv
+from f1exp.envs.race_env import AUTO, EpisodeRules, RaceEnv
 from f1exp.envs.rewards import Reward
 from f1exp.sensors.lidar import LidarSensor
 
@@ -37,6 +37,11 @@ def build_track(track_cfg: DictConfig, seed: int | None = None):
     return instantiate(track_cfg, **kwargs)
 
 
+def time_limit_value(value) -> float | str:
+    """env.time_limit as EpisodeRules takes it: seconds, or "auto" (from the track)."""
+    return AUTO if value == AUTO else float(value)
+
+
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
     env_cfg = cfg.env
     lidar = build_lidar(env_cfg)
@@ -50,11 +55,12 @@ def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
         start_lateral=float(env_cfg.start.lateral),
         start_speed=float(env_cfg.start.speed),
         terminate_on_collision=bool(env_cfg.terminate_on_collision),
-        time_limit=float(env_cfg.time_limit),
+        time_limit=time_limit_value(env_cfg.time_limit),
         max_laps=None if env_cfg.max_laps is None else int(env_cfg.max_laps),
         wrong_way_distance=float(env_cfg.wrong_way.distance),
         wrong_way_terminate=bool(env_cfg.wrong_way.terminate),
         max_start_speed=float(vehicle.v_max),
+        min_mean_speed=float(env_cfg.min_mean_speed),
     )
     track_factory = None
     if env_cfg.new_track_each_episode:

@@ -26,6 +26,11 @@ from f1exp.sim.randomize import (
 )
 from f1exp.sim.scene import Footprint
 
+# Why an episode ended: info["end_reason"] of its last step (None before). `stopped` is left
+# for the callers: an episode they cut short themselves, which the env never ended.
+END_REASONS = ("laps", "collision", "wrong_way", "time_limit", "stopped")
+AUTO = "auto"  # env.time_limit: from the track, max_laps x length / env.min_mean_speed
+
 
 @dataclass(frozen=True)
 class EpisodeRules:
@@ -36,19 +41,49 @@ class EpisodeRules:
     start_lateral: float
     start_speed: float
     terminate_on_collision: bool
-    time_limit: float
+    time_limit: float | str  # s, or AUTO
     max_laps: int | None
     wrong_way_distance: float
     wrong_way_terminate: bool
     max_start_speed: float = math.inf  # m/s a reset may ask for: the vehicle's top speed
+    min_mean_speed: float | None = None  # m/s: the slowest pace time_limit=auto waits for
 
     def __post_init__(self) -> None:
         if self.start_mode not in ("fixed", "random"):
             raise ValueError(f"env.start.mode must be 'fixed' or 'random', got {self.start_mode!r}")
-        if self.time_limit <= 0:
-            raise ValueError(f"env.time_limit must be > 0 s, got {self.time_limit}")
         if self.max_laps is not None and self.max_laps < 1:
             raise ValueError(f"env.max_laps must be >= 1 or null, got {self.max_laps}")
+        if self.time_limit == AUTO:
+            if self.max_laps is None:
+                raise ValueError("env.time_limit=auto needs env.max_laps (the laps it times)")
+            if self.min_mean_speed is None or not self.min_mean_speed > 0:
+                raise ValueError(
+                    f"env.time_limit=auto needs env.min_mean_speed > 0 m/s, got "
+                    f"{self.min_mean_speed}"
+                )
+        elif isinstance(self.time_limit, str) or not self.time_limit > 0:
+            raise ValueError(f"env.time_limit must be > 0 s or 'auto', got {self.time_limit!r}")
+
+    def time_limit_for(self, track_length: float) -> float:
+        """The episode's time limit on a track of this length, s."""
+        if self.time_limit == AUTO:
+            return self.max_laps * track_length / self.min_mean_speed
+        return float(self.time_limit)
+
+    def end_reason(
+        self, collision: bool, wrong_way: bool, laps: int, t: float, time_limit: float
+    ) -> str | None:
+        """Why the episode ends at this step (None: it goes on). A crash or a wrong turn
+        outranks the lap count and the clock: that step's lap, if any, ended in it."""
+        if collision and self.terminate_on_collision:
+            return "collision"
+        if wrong_way and self.wrong_way_terminate:
+            return "wrong_way"
+        if self.max_laps is not None and laps >= self.max_laps:
+            return "laps"
+        if t >= time_limit - 1e-9:
+            return "time_limit"
+        return None
 
 
 class RaceEnv(gym.Env):
@@ -80,7 +115,9 @@ class RaceEnv(gym.Env):
 
     Episode end: terminated on a collision (env.terminate_on_collision) or on driving
     env.wrong_way.distance backwards (env.wrong_way.terminate); truncated at env.time_limit
-    seconds or after env.max_laps laps.
+    seconds or after env.max_laps laps. env.time_limit=auto: max_laps x the track's length /
+    env.min_mean_speed (per track: a new track each episode gets its own). The last step's
+    info["end_reason"] says which (END_REASONS: collision, wrong_way, laps, time_limit).
 
     Info (after reset and every step): pose [x, y, yaw] of base_link, speed (m/s along the
     heading), scan (the full simulated scan in metres, noise included, clipped to the range),
@@ -147,6 +184,7 @@ class RaceEnv(gym.Env):
         self.track = track
         self.sim = self.sim_factory(track)
         self.laps = LapCounter(track.length, self.rules.wrong_way_distance)
+        self.time_limit = self.rules.time_limit_for(track.length)
 
     # -- gymnasium API -------------------------------------------------------------------------
 
@@ -210,13 +248,13 @@ class RaceEnv(gym.Env):
         reward, parts = self.reward(ctx)
         self.prev_action = action
 
-        wrong_way = self.laps.wrong_way
-        terminated = (collision and self.rules.terminate_on_collision) or (
-            wrong_way and self.rules.wrong_way_terminate
+        reason = self.rules.end_reason(
+            collision, self.laps.wrong_way, self.laps.laps, self.t, self.time_limit
         )
-        laps_done = self.rules.max_laps is not None and self.laps.laps >= self.rules.max_laps
-        truncated = not terminated and (self.t >= self.rules.time_limit - 1e-9 or laps_done)
+        terminated = reason in ("collision", "wrong_way")
+        truncated = reason in ("laps", "time_limit")
         info = self._info(state, scan, collision)
+        info["end_reason"] = reason
         info["reward_terms"] = parts
         return self._observe(state, scan), reward, terminated, truncated, info
 
@@ -279,6 +317,8 @@ class RaceEnv(gym.Env):
             "collision": collision,
             "wrong_way": self.laps.wrong_way,
             "time": self.t,
+            "time_limit": self.time_limit,
+            "end_reason": None,
             "nonfinite_actions": self.nonfinite_actions,
             "domain": dict(self.domain),
         }

@@ -45,6 +45,8 @@ VECTOR_INFO_KEYS = (
     "collision",
     "wrong_way",
     "time",
+    "time_limit",
+    "end_reason",
     "domain",
 )
 WORKER_TIMEOUT = 60.0  # s a worker may take for one step or reset (a reset may build a track)

@@ -10,7 +10,7 @@ from omegaconf import DictConfig, OmegaConf
 from f1exp.agents.build import build_policy
 from f1exp.envs.factory import build_env, build_track
 from f1exp.envs.vector import make_vector_env
-from f1exp.evaluation.episodes import run_episode, run_vector_episodes
+from f1exp.evaluation.episodes import episode_seed, run_episode, run_vector_episodes
 from f1exp.evaluation.record import EpisodeResult
 
 
@@ -23,6 +23,7 @@ def evaluation_config(cfg: DictConfig) -> DictConfig:
     cfg.env.start.speed = 0.0
     cfg.env.max_laps = cfg.eval.laps
     cfg.env.time_limit = cfg.eval.time_limit
+    cfg.env.min_mean_speed = cfg.eval.min_mean_speed
     cfg.env.terminate_on_collision = True
     return cfg
 
@@ -37,7 +38,9 @@ def run_episodes(cfg: DictConfig, device: str = "cpu") -> tuple[object, list[Epi
         env = build_env(cfg)
         policy = build_policy(cfg, env.observation_space, device)
         try:
-            episodes = [run_episode(env, policy, seed=int(cfg.seed) + k) for k in range(count)]
+            episodes = [
+                run_episode(env, policy, seed=episode_seed(cfg.seed, k)) for k in range(count)
+            ]
         finally:
             env.close()
         return env.track, episodes
@@ -53,6 +56,6 @@ def run_episodes(cfg: DictConfig, device: str = "cpu") -> tuple[object, list[Epi
         got = run_vector_episodes(envs, policies, per_env, seed=int(cfg.seed))
     finally:
         envs.close()
-    # episode k is env k % num_envs's (k // num_envs)-th: the first num_envs match the sequential
+    # episode k is env k % num_envs's (k // num_envs)-th, seeded as in the sequential run
     episodes = [got[k % num_envs][k // num_envs] for k in range(count)]
     return build_track(cfg.track), episodes

@@ -74,8 +74,11 @@ def provenance(cfg: DictConfig, sim_choice: str | None, track_name: str, device:
         path = Path(cfg.checkpoint).resolve()
         checkpoint = {"path": str(path), "sha256": sha256(path)}
         saved = saved_config(path)
+        driving = config["agent"].get("policy")  # how it drove here (agent.policy.* overrides)
         for node in CHECKPOINT_NODES:
             config[node] = saved.get(node)
+        if isinstance(config["agent"], dict):
+            config["agent"]["policy"] = driving
     try:
         version = metadata.version("f1exp")
     except metadata.PackageNotFoundError:

@@ -23,6 +23,11 @@ class EpisodeResult:
     time: float = 0.0  # s of simulated time
     reward: float = 0.0  # sum of the rewards of its steps
     domain: dict = field(default_factory=dict)  # the episode's randomised parameters
+    # why it ended (f1exp.envs.race_env.END_REASONS): laps | collision | wrong_way | time_limit,
+    # or stopped (cut short by its caller, not ended by the env)
+    end_reason: str = "stopped"
+    time_limit: float | None = None  # s, the episode's own (env.time_limit=auto: per track)
+    seed: int | None = None  # the episode's seed: its env reset and its policy's draws
     trajectory: np.ndarray = field(default=None, repr=False)  # (steps + 1, 2) positions
     speeds: np.ndarray = field(default=None, repr=False)  # (steps + 1,) m/s
 
@@ -33,9 +38,12 @@ class EpisodeResult:
         return d
 
 
-def episode_record(infos: Sequence[Mapping], reward: float = 0.0) -> EpisodeResult:
+def episode_record(
+    infos: Sequence[Mapping], reward: float = 0.0, seed: int | None = None
+) -> EpisodeResult:
     """The record of an episode from its infos: the reset's first, then one per step (the
-    keys of f1exp.envs.vector.VECTOR_INFO_KEYS, which every env's info holds)."""
+    keys of f1exp.envs.vector.VECTOR_INFO_KEYS, which every env's info holds); `seed`, the one
+    it was run with."""
     if not infos:
         raise ValueError("episode_record needs at least the reset's info")
     last = infos[-1]
@@ -49,6 +57,9 @@ def episode_record(infos: Sequence[Mapping], reward: float = 0.0) -> EpisodeResu
         time=float(last["time"]),
         reward=float(reward),
         domain=dict(infos[0]["domain"]),
+        end_reason=str(last.get("end_reason") or "stopped"),
+        time_limit=None if last.get("time_limit") is None else float(last["time_limit"]),
+        seed=None if seed is None else int(seed),
         trajectory=np.asarray([info["pose"][:2] for info in infos]),
         speeds=np.asarray([info["speed"] for info in infos]),
     )
@@ -57,14 +68,19 @@ def episode_record(infos: Sequence[Mapping], reward: float = 0.0) -> EpisodeResu
 OBJECTIVES = ("progress", "lap_time")
 
 
-def objective(summary: Mapping, kind: str, time_limit: float) -> float:
+def objective(summary: Mapping, kind: str, time_limit: float | str | None = None) -> float:
     """The figure a sweeper optimises: `progress` (mean laps driven; maximise) or `lap_time`
-    (mean lap time, s, and `time_limit` when no lap was completed; minimise)."""
+    (mean lap time, s, and the time limit when no lap was completed; minimise). The time limit
+    is `time_limit` in s, else (None or auto) the longest of the episodes' own."""
     if kind == "progress":
         return float(summary["mean_progress"])
     if kind == "lap_time":
         lap = summary["mean_lap_time"]
-        return float(time_limit) if lap is None else float(lap)
+        if lap is not None:
+            return float(lap)
+        if time_limit is None or time_limit == "auto":
+            time_limit = summary["time_limit"]
+        return float("inf") if time_limit is None else float(time_limit)
     raise ValueError(f"objective must be one of {OBJECTIVES}, got {kind!r}")
 
 
@@ -80,8 +96,11 @@ def better(a: Mapping, b: Mapping | None) -> bool:
 
 def summarize(episodes: Sequence[EpisodeResult]) -> dict:
     """Means over episodes. A collision ends an evaluation episode, so every lap counted in
-    `total_laps` was driven without one."""
+    `total_laps` was driven without one. `time_limited` counts the episodes the clock ended
+    (their laps cut short), `time_limit` is the longest episode limit (s). Scalars only: the
+    trainer logs the summary as TensorBoard hparams metrics."""
     lap_times = [t for e in episodes for t in e.lap_times]
+    limits = [e.time_limit for e in episodes if e.time_limit is not None]
     return {
         "episodes": len(episodes),
         "collision_rate": float(np.mean([e.collision for e in episodes])),
@@ -90,4 +109,17 @@ def summarize(episodes: Sequence[EpisodeResult]) -> dict:
         "total_laps": int(sum(e.laps for e in episodes)),
         "best_lap_time": min(lap_times) if lap_times else None,
         "mean_lap_time": float(np.mean(lap_times)) if lap_times else None,
+        "time_limited": sum(e.end_reason == "time_limit" for e in episodes),
+        "time_limit": max(limits) if limits else None,
     }
+
+
+def end_reasons(episodes: Sequence[EpisodeResult]) -> dict[str, int]:
+    """How many episodes ended for each reason (only the reasons that occurred)."""
+    reasons = [e.end_reason for e in episodes]
+    return {r: reasons.count(r) for r in sorted(set(reasons))}
+
+
+def cut_short(episodes: Sequence[EpisodeResult], laps: int) -> list[int]:
+    """Indices of the episodes the time limit ended before `laps` laps."""
+    return [k for k, e in enumerate(episodes) if e.end_reason == "time_limit" and e.laps < laps]

@@ -240,7 +240,7 @@ def train_objective(cfg: DictConfig, run_dir: Path) -> Outcome:
             f"trainer.objective must be one of {OBJECTIVES}, got {cfg.trainer.objective!r}"
         )
     result = train(cfg, run_dir)
-    value = objective(result, str(cfg.trainer.objective), float(cfg.eval.time_limit))
+    value = objective(result, str(cfg.trainer.objective), cfg.eval.time_limit)
     return Outcome(value, {"objective_name": str(cfg.trainer.objective), **result})
 
 

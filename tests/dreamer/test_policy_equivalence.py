@@ -23,7 +23,7 @@ def observations(space, count, seed):
 
 
 def drive(policy, obs_seq, reset_at, prepare=True):
-    torch.manual_seed(5)  # the posterior samples its latent: the same random stream for both
+    policy.seed(5)  # the posterior samples its latent: the same random stream for both
     actions = []
     for t, obs in enumerate(obs_seq):
         if t == reset_at:
