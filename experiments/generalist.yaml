@@ -14,10 +14,13 @@ defaults:
   - override /reward: distance
   - override /model: cpu
 
-sim:
-  # A car 20 % heavier with 10 % more grip makes RK4 at dt = 0.01 s unstable below 0.7 m/s
-  # (sim.dt check): the kinematic model takes over below 0.8 m/s instead of 0.5
-  kinematic_below: 0.8
+# Backend-specific tuning, per backend: each sim config reads only its own node (conf/sim/), so
+# this preset composes with sim=mujoco as well
+sim_tuning:
+  single_track:
+    # A car 20 % heavier with 10 % more grip makes RK4 at dt = 0.01 s unstable below 0.7 m/s
+    # (sim.dt check): the kinematic model takes over below 0.8 m/s instead of 0.5
+    kinematic_below: 0.8
 env:
   new_track_each_episode: true
   action:

@@ -9,7 +9,10 @@ _target_: f1exp.sim.single_track.SingleTrackBackend
 _partial_: true
 dt: 0.01                 # s per RK4 physics step (f1tenth_gym); RK4 is stable up to ~0.012 s at 0.5 m/s
 control_dt: 0.04         # s per env step (25 Hz), a whole multiple of dt
-kinematic_below: 0.5     # m/s: kinematic single-track model below this speed (f1tenth_gym)
+# m/s: kinematic single-track model below this speed (f1tenth_gym: 0.5). A preset tunes it as
+# sim_tuning.single_track.kinematic_below: a key only this backend reads, so that the preset
+# still composes with sim=mujoco (a sim.* key would reach MujocoBackend as an unknown argument)
+kinematic_below: ${oc.select:sim_tuning.single_track.kinematic_below,0.5}
 steer_delay_steps: 2     # physics steps the steering target is delayed (f1tenth_gym's buffer)
 steering:
   controller: deadbeat   # deadbeat (full rate, lands on the target) | bang_bang (f1tenth_gym)
