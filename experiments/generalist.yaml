@@ -37,7 +37,10 @@ trainer:
     episodes: 1
     laps: 1
 eval:
-  time_limit: 150.0      # s: a 600 m lap at 4 m/s; a stuck agent does not stall training
+  # auto: laps x the track's length / min_mean_speed: every lap asked for fits (a Monza lap takes
+  # the generalist about 78.5 s, 111 s are allowed), and a stuck agent does not stall training
+  time_limit: auto
+  min_mean_speed: 4.0    # m/s: half the envelope's top speed (the generalist averages 5-6 m/s)
 
 # How experiments/track_features.py and tests/tracks/test_circuit_generator.py measure tracks
 # (f1exp/tracks/features.py), and the real circuits' envelope the generator must cover.

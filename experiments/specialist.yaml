@@ -28,4 +28,5 @@ trainer:
     episodes: 3          # seeds seed..seed+2: the lap must be clean on each
     laps: 1
 eval:
-  time_limit: 150.0      # s: two laps at the generalist's pace
+  time_limit: auto       # laps x the track's length / min_mean_speed
+  min_mean_speed: 4.0    # m/s: the generalist's pace with margin (about 5.6 m/s on Spielberg)

@@ -39,7 +39,12 @@ def build_track(track_cfg: DictConfig, seed: int | None = None):
 
 def time_limit_value(value) -> float | str:
     """env.time_limit as EpisodeRules takes it: seconds, or "auto" (from the track)."""
-    return AUTO if value == AUTO else float(value)
+    if value == AUTO:
+        return AUTO
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"env.time_limit must be seconds or 'auto', got {value!r}") from None
 
 
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
