@@ -10,12 +10,16 @@ leaderboard:
   workers: 1               # circuits evaluated side by side in this many worker processes
   out: null                # folder for leaderboard.md/.csv/.png (null: the run directory)
   grid_columns: 6          # pictures per row in trajectories.png
+  # each circuit run this many times, run j with seed + j x eval.episodes: the table gives the
+  # share of clean runs and the spread of lap times (a learned driver samples its latent, and
+  # LiDAR noise differs per seed)
+  seeds: 3
 track:
   name: each               # set to each circuit of leaderboard.circuits in turn
 env:
   action:
     v_max: 8.0             # m/s: the raceline's top speed, the speed envelope every driver gets
 eval:
-  episodes: 1              # per circuit (drivers here are deterministic)
+  episodes: 1              # per circuit and seed
   laps: 2                  # from a standing start: the second lap is a flying lap
   render_png: false        # one grid picture instead of one per episode

@@ -33,7 +33,7 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
     from f1exp.agents.build import device_of
     from f1exp.evaluation import evaluation_config, run_episodes, summarize
     from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
-    from f1exp.evaluation.record import end_reasons
+    from f1exp.evaluation.record import end_reasons, warn_cut_short
 
     hydra = HydraConfig.get() if HydraConfig.initialized() else None
     refuse_ignored_overrides(cfg)
@@ -67,20 +67,6 @@ def evaluate(cfg: DictConfig, out_dir: Path) -> dict:
     log.info("summary: %s", results["summary"])
     log.info("wrote %s", out_dir / "results.json")
     return results
-
-
-def warn_cut_short(episodes, laps: int, where: str) -> None:
-    """A warning line per episode the time limit ended before its laps: its figures are not
-    those of the laps asked for."""
-    from f1exp.evaluation.record import cut_short
-
-    for k in cut_short(episodes, laps):
-        e = episodes[k]
-        log.warning(
-            "%s episode %d: the time limit (%.1f s) ended it after %d of %d laps: raise "
-            "eval.time_limit (or lower eval.min_mean_speed with eval.time_limit=auto)",
-            *(where, k, e.time_limit or e.time, e.laps, laps),
-        )
 
 
 def _evaluate(cfg: DictConfig, out_dir: Path) -> Outcome:

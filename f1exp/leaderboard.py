@@ -1,9 +1,12 @@
 """`f1exp-leaderboard agent=ftg|pure_pursuit|wall_follow|dreamer [checkpoint=PATH]
 [leaderboard.circuits=all|[A,B]] [sim=...]`: one driver on a set of real circuits.
 
-Writes leaderboard.md (one row per circuit: clean laps, fastest lap, its ratio to the
-raceline's lap time, collisions, progress, and the totals), leaderboard.csv, trajectories.png
-and results.json (provenance and every episode) to leaderboard.out or the run directory.
+Each circuit is run leaderboard.seeds times (run j with seed + j x eval.episodes). Writes
+leaderboard.md (one row per circuit: clean runs of all seeds, clean laps, the median and range of
+the runs' fastest laps, its ratio to the raceline's lap time, collisions, progress, and the
+totals: circuits clean on every seed and on at least one), leaderboard.csv, trajectories.png
+and results.json (provenance, every episode with its seed and end reason) to leaderboard.out or
+the run directory; the same command writes the same results.json.
 Returns the median ratio to Hydra (inf without any lap). Its config is f1exp's with the preset
 experiments/leaderboard.yaml (leaderboard.*, track=circuit, the 8 m/s speed envelope, 1 episode
 of 2 laps per circuit), which main() chooses unless the command line names another preset.
@@ -37,6 +40,7 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
         write_csv,
     )
     from f1exp.evaluation.provenance import provenance, refuse_ignored_overrides
+    from f1exp.evaluation.record import warn_cut_short
 
     refuse_ignored_overrides(cfg)
     hydra_cfg = HydraConfig.get() if HydraConfig.initialized() else None
@@ -48,8 +52,9 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
 
     def write(rows) -> None:  # after every circuit: a run stopped early keeps its rows
         r = rows[-1]
-        log.info("%s: %d/%d laps, lap %s s, ratio %s", r.name, r.clean_laps, r.laps_wanted,
-                 r.lap_time, r.ratio)  # fmt: skip
+        log.info("%s: %d/%d clean runs, %d/%d laps, lap %s s, ratio %s", r.name, r.clean_runs,
+                 r.seeds, r.clean_laps, r.laps_wanted, r.lap_time, r.ratio)  # fmt: skip
+        warn_cut_short(r.episodes, int(cfg.eval.laps), r.name)
         (out / "leaderboard.md").write_text(markdown(rows, title))
         write_csv(rows, out / "leaderboard.csv")
         save_grid_png(rows, out / "trajectories.png", title, int(cfg.leaderboard.grid_columns))
@@ -60,7 +65,11 @@ def leaderboard(cfg: DictConfig, run_dir: Path) -> dict:
         "provenance": provenance(cfg, sim, "leaderboard", device),
         "summary": summary,
         "circuits": [
-            {**row, "episodes": [e.to_json() for e in r.episodes]}
+            {
+                **row,
+                "seeds": [e.seed for e in r.episodes],
+                "episodes": [e.to_json() for e in r.episodes],
+            }
             for row, r in zip(csv_rows(rows), rows, strict=True)
         ],
     }

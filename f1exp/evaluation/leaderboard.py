@@ -1,6 +1,12 @@
 """The circuit leaderboard: one driver on a set of real circuits, each evaluated as f1exp-eval
 evaluates (evaluation_config, run_episodes), one row per circuit against its raceline's lap time.
 
+Reliability: each circuit is run `leaderboard.seeds` times, run j being an evaluation of
+eval.episodes episodes with seed `seed + j x eval.episodes` (so its episodes have seeds of their
+own: all runs together are episodes seed, seed + 1, ... of one evaluation). A run is clean when
+each of its episodes drove every lap asked for without a collision; the row gives the share of
+clean runs and the median and range of the runs' fastest laps.
+
 Circuits run one after another, or `leaderboard.workers` side by side in spawned worker
 processes (each with its own env and policy); the rows are the same either way.
 """
@@ -28,9 +34,48 @@ class CircuitRow:
     name: str
     length: float  # m, centerline
     raceline_time: float | None  # s, the raceline's lap time (None: no raceline)
-    laps_wanted: int  # eval.laps x episodes
-    episodes: list[EpisodeResult] = field(repr=False)
+    laps_wanted: int  # eval.laps x episodes (of all runs)
+    episodes: list[EpisodeResult] = field(repr=False)  # run after run
     track: object = field(default=None, repr=False)  # for the pictures (this process only)
+    seeds: int = 1  # runs (leaderboard.seeds), each len(episodes) / seeds episodes
+
+    def __post_init__(self) -> None:
+        if self.seeds < 1 or len(self.episodes) % self.seeds:
+            raise ValueError(f"{self.name}: {len(self.episodes)} episodes in {self.seeds} runs")
+
+    @property
+    def runs(self) -> list[list[EpisodeResult]]:
+        """The episodes of each run (each seed), in order."""
+        per = len(self.episodes) // self.seeds
+        return [self.episodes[j * per : (j + 1) * per] for j in range(self.seeds)]
+
+    @property
+    def laps_per_run(self) -> int:
+        return self.laps_wanted // self.seeds
+
+    def run_clean(self, run: list[EpisodeResult]) -> bool:
+        laps = sum(e.laps for e in run)
+        return laps == self.laps_per_run and not any(e.collision for e in run)
+
+    @property
+    def clean_runs(self) -> int:
+        """Runs that drove every lap asked for without a collision."""
+        return sum(self.run_clean(run) for run in self.runs)
+
+    @property
+    def clean_share(self) -> float:
+        return self.clean_runs / self.seeds
+
+    @property
+    def run_lap_times(self) -> list[float]:
+        """Each run's fastest lap, s (runs without a lap left out)."""
+        return [min(t) for t in ([t for e in run for t in e.lap_times] for run in self.runs) if t]
+
+    @property
+    def lap_time_range(self) -> tuple[float, float] | None:
+        """(min, max) of the runs' fastest laps, s: the spread over seeds."""
+        times = self.run_lap_times
+        return (min(times), max(times)) if times else None
 
     @property
     def clean_laps(self) -> int:
@@ -43,17 +88,19 @@ class CircuitRow:
 
     @property
     def clean(self) -> bool:
+        """Clean on every seed."""
         return self.clean_laps == self.laps_wanted and self.collisions == 0
 
     @property
     def lap_time(self) -> float | None:
-        """The fastest lap, s (from the standing start, the second lap is a flying one)."""
-        times = [t for e in self.episodes for t in e.lap_times]
-        return min(times) if times else None
+        """The median over runs of each run's fastest lap, s (from the standing start, the
+        second lap is a flying one); with one seed, the fastest lap."""
+        times = self.run_lap_times
+        return statistics.median(times) if times else None
 
     @property
     def ratio(self) -> float | None:
-        """Fastest lap / the raceline's lap time."""
+        """Median fastest lap / the raceline's lap time."""
         if self.lap_time is None or self.raceline_time is None:
             return None
         return self.lap_time / self.raceline_time
@@ -86,11 +133,22 @@ def name_circuit(track_cfg: DictConfig, name: str) -> None:
     track_cfg.path = str(circuit_path(name, track_cfg.folder))
 
 
+def leaderboard_seeds(cfg: DictConfig) -> int:
+    seeds = cfg.leaderboard.get("seeds", 1)
+    if not isinstance(seeds, int) or seeds < 1:
+        raise ValueError(f"leaderboard.seeds must be an integer >= 1, got {seeds!r}")
+    return seeds
+
+
 def evaluate_circuit(cfg: DictConfig | dict, name: str, device: str) -> CircuitRow:
-    """The row of circuit `name` under the config's driver and evaluation rules."""
+    """The row of circuit `name` under the config's driver and evaluation rules: its
+    leaderboard.seeds runs, run together as one evaluation of seeds x eval.episodes episodes
+    (episode k's seed is seed + k, so run j's are seed + j x eval.episodes onwards)."""
     cfg = OmegaConf.create(cfg) if isinstance(cfg, dict) else cfg.copy()
     name_circuit(cfg.track, name)
     cfg = evaluation_config(cfg)
+    seeds = leaderboard_seeds(cfg)
+    cfg.eval.episodes = int(cfg.eval.episodes) * seeds
     track, episodes = run_episodes(cfg, device)
     line = getattr(track, "raceline", None)
     return CircuitRow(
@@ -100,6 +158,7 @@ def evaluate_circuit(cfg: DictConfig | dict, name: str, device: str) -> CircuitR
         laps_wanted=int(cfg.eval.laps) * int(cfg.eval.episodes),
         episodes=episodes,
         track=track,
+        seeds=seeds,
     )
 
 
@@ -115,6 +174,7 @@ def run_leaderboard(
     """One row per circuit of leaderboard.circuits, in that order; `on_row(rows so far)` after
     each (so that a long run stopped early leaves the rows it has)."""
     names = chosen_circuits(cfg)
+    leaderboard_seeds(cfg)  # a bad value known before the first circuit
     workers = int(cfg.leaderboard.workers)
     if workers < 1:
         raise ValueError(f"leaderboard.workers must be >= 1, got {workers}")
@@ -145,15 +205,22 @@ def run_leaderboard(
 
 
 def totals(rows: list[CircuitRow]) -> dict:
-    """The table's last line: clean circuits, clean laps, median ratio, collisions, progress."""
+    """The table's last line: circuits clean on every seed (`clean_circuits`) and on at least
+    one (`clean_any`), clean runs, clean laps, median ratio, collisions, progress."""
     ratios = [r.ratio for r in rows if r.ratio is not None]
     return {
         "circuits": len(rows),
+        "seeds": rows[0].seeds if rows else None,
         "clean_circuits": sum(r.clean for r in rows),
+        "clean_any": sum(r.clean_runs > 0 for r in rows),
+        "clean_runs": sum(r.clean_runs for r in rows),
+        "runs": sum(r.seeds for r in rows),
         "clean_laps": sum(r.clean_laps for r in rows),
         "laps_wanted": sum(r.laps_wanted for r in rows),
         "median_ratio": statistics.median(ratios) if ratios else None,
         "ratio_circuits": len(ratios),
         "collisions": sum(r.collisions for r in rows),
         "mean_progress": float(np.mean([r.progress for r in rows])) if rows else 0.0,
+        # episodes the time limit ended before their laps: their rows understate the driver
+        "time_limited": sum(e.end_reason == "time_limit" for r in rows for e in r.episodes),
     }

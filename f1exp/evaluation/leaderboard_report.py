@@ -10,17 +10,24 @@ from pathlib import Path
 import numpy as np
 
 from f1exp.evaluation.leaderboard import CircuitRow, totals
+from f1exp.evaluation.record import end_reasons
 
 COLUMNS = (
     "circuit",
     "length_m",
     "raceline_s",
+    "clean_runs",
+    "runs",
+    "clean_share",
     "clean_laps",
     "laps",
-    "lap_time_s",
+    "lap_time_s",  # the median over runs of each run's fastest lap
+    "lap_time_min_s",
+    "lap_time_max_s",
     "ratio",
     "collisions",
     "progress",
+    "end_reasons",  # e.g. laps:2 collision:1
 )
 
 
@@ -28,21 +35,47 @@ def _fmt(value, digits: int) -> str:
     return "-" if value is None else f"{value:.{digits}f}"
 
 
+def _round(value, digits: int):
+    return None if value is None else round(value, digits)
+
+
 def csv_rows(rows: list[CircuitRow]) -> list[dict]:
-    return [
-        {
-            "circuit": r.name,
-            "length_m": round(r.length, 1),
-            "raceline_s": None if r.raceline_time is None else round(r.raceline_time, 2),
-            "clean_laps": r.clean_laps,
-            "laps": r.laps_wanted,
-            "lap_time_s": None if r.lap_time is None else round(r.lap_time, 2),
-            "ratio": None if r.ratio is None else round(r.ratio, 3),
-            "collisions": r.collisions,
-            "progress": round(r.progress, 3),
-        }
-        for r in rows
-    ]
+    out = []
+    for r in rows:
+        spread = r.lap_time_range or (None, None)
+        reasons = end_reasons(r.episodes)
+        out.append(
+            {
+                "circuit": r.name,
+                "length_m": round(r.length, 1),
+                "raceline_s": _round(r.raceline_time, 2),
+                "clean_runs": r.clean_runs,
+                "runs": r.seeds,
+                "clean_share": round(r.clean_share, 3),
+                "clean_laps": r.clean_laps,
+                "laps": r.laps_wanted,
+                "lap_time_s": _round(r.lap_time, 2),
+                "lap_time_min_s": _round(spread[0], 2),
+                "lap_time_max_s": _round(spread[1], 2),
+                "ratio": _round(r.ratio, 3),
+                "collisions": r.collisions,
+                "progress": round(r.progress, 3),
+                "end_reasons": " ".join(f"{k}:{v}" for k, v in reasons.items()),
+            }
+        )
+    return out
+
+
+def _lap_cell(r: CircuitRow) -> str:
+    """The median fastest lap, with the range over seeds when they differ."""
+    if r.lap_time is None:
+        return "-"
+    low, high = r.lap_time_range
+    return (
+        f"{r.lap_time:.2f}"
+        if r.seeds == 1 or low == high
+        else f"{r.lap_time:.2f} ({low:.2f}-{high:.2f})"
+    )
 
 
 def write_csv(rows: list[CircuitRow], path: Path) -> None:
@@ -55,25 +88,36 @@ def write_csv(rows: list[CircuitRow], path: Path) -> None:
 
 def markdown(rows: list[CircuitRow], title: str) -> str:
     t = totals(rows)
+    seeds = t["seeds"] or 1
     lines = [
         f"## {title}",
         "",
-        "| circuit | length (m) | raceline (s) | clean laps | lap time (s) | x raceline "
-        "| collisions | progress |",
-        "|---|---|---|---|---|---|---|---|",
+        f"Each circuit over {seeds} seed{'s' if seeds > 1 else ''}: clean runs = runs with every "
+        "lap asked for and no collision; lap time = median (min-max) of the runs' fastest laps.",
+        "",
+        "| circuit | length (m) | raceline (s) | clean runs | clean laps | lap time (s) "
+        "| x raceline | collisions | progress |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r.name} | {r.length:.0f} | {_fmt(r.raceline_time, 1)} | "
-            f"{r.clean_laps}/{r.laps_wanted} | {_fmt(r.lap_time, 2)} | {_fmt(r.ratio, 3)} | "
-            f"{r.collisions} | {r.progress:.3f} |"
+            f"{r.clean_runs}/{r.seeds} | {r.clean_laps}/{r.laps_wanted} | {_lap_cell(r)} | "
+            f"{_fmt(r.ratio, 3)} | {r.collisions} | {r.progress:.3f} |"
         )
     lines.append(
-        f"| **total** | | | **{t['clean_laps']}/{t['laps_wanted']}** "
-        f"({t['clean_circuits']}/{t['circuits']} circuits clean) | | "
+        f"| **total** | | | **{t['clean_runs']}/{t['runs']}** "
+        f"({t['clean_circuits']}/{t['circuits']} circuits clean on every seed, "
+        f"{t['clean_any']}/{t['circuits']} on at least one) | "
+        f"**{t['clean_laps']}/{t['laps_wanted']}** | | "
         f"**median {_fmt(t['median_ratio'], 3)}** (of {t['ratio_circuits']}) | "
         f"{t['collisions']} | {t['mean_progress']:.3f} |"
     )
+    if t["time_limited"]:
+        lines += [
+            "",
+            f"**{t['time_limited']} episode(s) ended at the time limit** before their laps.",
+        ]
     return "\n".join(lines) + "\n"
 
 

@@ -6,10 +6,13 @@ or a vector env, periodic evaluation during training and the trainer's episode l
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -123,3 +126,15 @@ def end_reasons(episodes: Sequence[EpisodeResult]) -> dict[str, int]:
 def cut_short(episodes: Sequence[EpisodeResult], laps: int) -> list[int]:
     """Indices of the episodes the time limit ended before `laps` laps."""
     return [k for k, e in enumerate(episodes) if e.end_reason == "time_limit" and e.laps < laps]
+
+
+def warn_cut_short(episodes, laps: int, where: str) -> None:
+    """A warning line per episode the time limit ended before its laps: its figures are not
+    those of the laps asked for."""
+    for k in cut_short(episodes, laps):
+        e = episodes[k]
+        log.warning(
+            "%s episode %d: the time limit (%.1f s) ended it after %d of %d laps: raise "
+            "eval.time_limit (or lower eval.min_mean_speed with eval.time_limit=auto)",
+            *(where, k, e.time_limit or e.time, e.laps, laps),
+        )

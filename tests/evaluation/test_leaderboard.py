@@ -49,13 +49,46 @@ def test_rows_and_totals_by_hand(tmp_path):
     assert t["median_ratio"] == pytest.approx(1.35)  # of 1.2 and 1.5
     assert t["collisions"] == 2 and t["mean_progress"] == pytest.approx((2 + 1.5 + 2 + 0.25) / 4)
     table = markdown(rows(), "test")
-    assert "| A | 300 | 40.0 | 2/2 | 48.00 | 1.200 | 0 | 2.000 |" in table
-    assert "| D | 100 | 10.0 | 0/2 | - | - | 1 | 0.250 |" in table
-    assert "**5/8** (2/4 circuits clean)" in table and "**median 1.350** (of 2)" in table
+    assert "| A | 300 | 40.0 | 1/1 | 2/2 | 48.00 | 1.200 | 0 | 2.000 |" in table
+    assert "| D | 100 | 10.0 | 0/1 | 0/2 | - | - | 1 | 0.250 |" in table
+    assert "**2/4** (2/4 circuits clean on every seed, 2/4 on at least one)" in table
+    assert "**5/8**" in table and "**median 1.350** (of 2)" in table
     write_csv(rows(), tmp_path / "t.csv")
     read = list(csv.DictReader(open(tmp_path / "t.csv")))
     assert [r["circuit"] for r in read] == ["A", "B", "C", "D"]
     assert read[0]["ratio"] == "1.2" and read[2]["ratio"] == "" and read[3]["lap_time_s"] == ""
+
+
+def test_reliability_over_seeds_by_hand(tmp_path):
+    """Three seeds of one episode of 2 laps: the share of clean runs, the median and range of
+    the runs' fastest laps, and the totals on every seed and on at least one."""
+    flaky = CircuitRow(
+        "F",
+        300.0,
+        40.0,
+        6,
+        [episode(2, [50.0, 46.0]), episode(1, [51.0], collision=True, progress=1.5),
+         episode(2, [49.0, 48.0])],
+        seeds=3,
+    )  # fmt: skip
+    steady = CircuitRow("S", 200.0, 20.0, 6, [episode(2, [25.0, 24.0])] * 3, seeds=3)
+    assert [len(run) for run in flaky.runs] == [1, 1, 1]
+    assert (flaky.clean_runs, flaky.clean, flaky.run_lap_times) == (2, False, [46.0, 51.0, 48.0])
+    assert flaky.lap_time == 48.0 and flaky.lap_time_range == (46.0, 51.0)
+    assert flaky.ratio == pytest.approx(1.2)
+    assert steady.clean and steady.clean_share == 1.0 and steady.lap_time_range == (24.0, 24.0)
+    t = totals([flaky, steady])
+    assert (t["clean_circuits"], t["clean_any"], t["clean_runs"], t["runs"]) == (1, 2, 5, 6)
+    table = markdown([flaky, steady], "seeds")
+    assert "| F | 300 | 40.0 | 2/3 | 5/6 | 48.00 (46.00-51.00) | 1.200 | 1 | 1.833 |" in table
+    assert "| S | 200 | 20.0 | 3/3 | 6/6 | 24.00 | 1.200 | 0 | 2.000 |" in table
+    assert "(1/2 circuits clean on every seed, 2/2 on at least one)" in table
+    write_csv([flaky, steady], tmp_path / "s.csv")
+    read = list(csv.DictReader(open(tmp_path / "s.csv")))
+    assert (read[0]["clean_runs"], read[0]["runs"], read[0]["clean_share"]) == ("2", "3", "0.667")
+    assert (read[0]["lap_time_min_s"], read[0]["lap_time_max_s"]) == ("46.0", "51.0")
+    with pytest.raises(ValueError, match="episodes in 2 runs"):
+        CircuitRow("X", 1.0, None, 2, [episode(1, [1.0])] * 3, seeds=2)
 
 
 def ring(folder, name, radius, speed, points=150):
