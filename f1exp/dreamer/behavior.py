@@ -5,8 +5,9 @@
   steps) and rolls the prior `imag_length` steps with the actor.
 - Lambda-returns bootstrap from the critic (the fast one, reference `slowtar: False`).
 - The actor's advantage is (R - v) / max(1, S), S an EMA of the 5-95 percentile range of R,
-  weighted by the cumulative continue probability, with the entropy bonus actent H[pi]. Two
-  estimators (agent.actor_grad):
+  weighted by the cumulative continue probability, with the entropy bonus actent H[pi]; the
+  baseline v always under stop-gradient (`backprop_advantage` says how the first release
+  differs). Two estimators (agent.actor_grad):
   - backprop (the default): maximise the return itself, -(R - v) / max(1, S) - actent H[pi],
     its gradient through the frozen world model into the reparameterised actions (DreamerV1/V2,
     and DreamerV3's first release for continuous actions); the actor reads the imagined states
@@ -133,6 +134,19 @@ class Critic(nn.Module):
         torch._foreach_lerp_(list(self.slow.parameters()), list(self.net.parameters()), rate)
 
 
+def backprop_advantage(ret: torch.Tensor, baseline: torch.Tensor, scale: torch.Tensor):
+    """(R - sg(v)) / S: what the backprop actor maximises (agent.actor_grad=backprop).
+
+    The baseline v(s_t) is taken under stop-gradient, so the actor's gradient is the
+    differentiable return's alone and the baseline only shifts the loss's value. DreamerV3's
+    first release differentiates its baseline too (`VFunction.score` on the differentiable
+    trajectory), which adds -dv(s_t)/da for the actions that led to s_t: earlier actions are
+    also pushed away from states the critic values highly, as if the return to come from there
+    were a cost. The REINFORCE estimator (the current reference) has no such question: its
+    advantage is a fixed weight."""
+    return (ret - baseline.detach()) / scale
+
+
 class ActorCritic(nn.Module):
     def __init__(self, feat: int, act_dim: int, agent, units: int):
         super().__init__()
@@ -226,7 +240,7 @@ class ActorCritic(nn.Module):
         ent = normal_entropy(std)
         w = weight[:-1]
         if backprop:  # maximise the differentiable return itself, eq. (11) of DreamerV2
-            adv = (ret_g.t() - tarval[:-1]) / self.retnorm.scale(stats)
+            adv = backprop_advantage(ret_g.t(), tarval[:-1], self.retnorm.scale(stats))
             policy_loss = (w * -(adv + cfg.actent * ent)).mean()
         else:  # REINFORCE with the advantage as a fixed weight
             adv = (ret_t - tarval[:-1]) / self.retnorm.scale(stats)

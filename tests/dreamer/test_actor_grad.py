@@ -58,3 +58,30 @@ def test_backprop_gradient_reaches_the_actor_through_the_dynamics(space, helpers
     # Without it the imagined states carry no gradient at all (the reference's stop-gradient).
     img_feat, *_ = agent.ac.imagine(agent.wm, *start, grad=False)
     assert not img_feat.requires_grad
+
+
+def test_the_backprop_baseline_is_under_stop_gradient():
+    """(R - sg(v)) / S: the return carries the actor's gradient, the baseline none (DreamerV3's
+    first release differentiates its baseline; f1exp.dreamer.behavior.backprop_advantage)."""
+    from f1exp.dreamer.behavior import backprop_advantage
+
+    ret = torch.tensor([1.0, 2.0], requires_grad=True)
+    baseline = torch.tensor([0.5, 0.5], requires_grad=True)
+    (-backprop_advantage(ret, baseline, torch.tensor(2.0)).sum()).backward()
+    assert torch.equal(ret.grad, torch.full((2,), -0.5))
+    assert baseline.grad is None  # no path from the loss back to the baseline at all
+
+
+def test_the_actor_critic_loss_passes_a_gradient_free_baseline(space, helpers, monkeypatch):
+    """In the loss itself: the return handed to backprop_advantage is differentiable (the
+    dynamics path), the critic's baseline is not."""
+    from f1exp.dreamer import behavior
+
+    seen = []
+    real = behavior.backprop_advantage
+    monkeypatch.setattr(
+        behavior, "backprop_advantage", lambda r, b, s: seen.append((r, b)) or real(r, b, s)
+    )
+    actor_loss_grads(space, helpers, "backprop")
+    (ret, baseline), *_ = seen
+    assert ret.requires_grad and not baseline.requires_grad
