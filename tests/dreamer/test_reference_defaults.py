@@ -65,6 +65,8 @@ REFERENCE = {
     "opt.beta2": 0.999,
     "opt.warmup": 1000,  # updates of linear warm-up
     "opt.clip": "agc",  # adaptive gradient clipping
+    "policy.latent": "sample",  # the acting policy samples its posterior latent ...
+    "policy.action": "sample",  # ... and its action, in evaluation too
     "opt.agc": 0.3,
 }
 # The reference's named sizes (conf/model/ presets of the same name).
@@ -90,6 +92,11 @@ DEVIATIONS = {
         "backprop",
         "DreamerV3's first release for continuous actions (and DreamerV1/V2): far lower "
         "variance, what learned within a CPU budget here; the REINFORCE run collapsed (README)",
+    ),
+    "agent.policy.action": (
+        "mean",
+        "evaluation and the car drive with the actor's mean (DreamerV1/V2's evaluation): the "
+        "trained driver's most likely command, no action noise on the car",
     ),
     "trainer.train_ratio": (48, "the ratio the default run learned with on two cores (README)"),
 }

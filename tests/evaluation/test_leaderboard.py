@@ -120,6 +120,7 @@ def test_leaderboard_end_to_end(tmp_path):
         "leaderboard.circuits=[Small,Large]",
         "leaderboard.workers=2",
         "eval.laps=1",
+        "leaderboard.seeds=2",
         f"hydra.run.dir={run}",
     ]
     env = {**os.environ, "F1EXP_TRACKS": str(folder)}
@@ -128,17 +129,20 @@ def test_leaderboard_end_to_end(tmp_path):
     table = list(csv.DictReader(open(run / "leaderboard.csv")))
     assert [r["circuit"] for r in table] == ["Small", "Large"]
     for r in table:
-        assert r["clean_laps"] == "1" and r["collisions"] == "0"
+        assert r["clean_laps"] == "2" and r["collisions"] == "0"
+        assert (r["clean_runs"], r["runs"], r["end_reasons"]) == ("2", "2", "laps:2")
         assert float(r["raceline_s"]) == pytest.approx(ideal[r["circuit"]], rel=1e-3)
         # Pure pursuit at 0.9 x the raceline's speed, from a standing start off the line.
         assert 1 / 0.9 - 0.01 < float(r["ratio"]) < 1.3
     md = (run / "leaderboard.md").read_text()
-    assert "pure_pursuit on sim=single_track" in md and "(2/2 circuits clean)" in md
+    assert "pure_pursuit on sim=single_track" in md
+    assert "(2/2 circuits clean on every seed, 2/2 on at least one)" in md
     assert (run / "trajectories.png").stat().st_size > 5000
     results = json.loads((run / "results.json").read_text())
     assert results["summary"]["clean_circuits"] == 2
     assert results["provenance"]["agent"] == "pure_pursuit"
-    assert len(results["circuits"][0]["episodes"]) == 1
+    assert len(results["circuits"][0]["episodes"]) == 2
+    assert results["circuits"][0]["seeds"] == [0, 1]
 
 
 @pytest.mark.integration
