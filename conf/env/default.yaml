@@ -23,7 +23,7 @@ new_track_each_episode: false
 terminate_on_collision: true
 time_limit: 60.0       # s of simulated time before truncation, or auto: max_laps x the track's
                        # length / min_mean_speed (each track its own; needs max_laps)
-min_mean_speed: 2.0    # m/s: the slowest mean pace time_limit=auto waits for
+min_mean_speed: 1.0    # m/s: the slowest mean pace time_limit=auto waits for
 max_laps: null         # truncate after this many completed laps (null: never)
 wrong_way:
   distance: 2.0        # m driven backwards (from the best progress) that counts as wrong way
