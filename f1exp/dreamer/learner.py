@@ -25,6 +25,7 @@ class DreamerLearner:
         t = cfg.trainer
         self.device = torch.device(device)
         self.agent = DreamerAgent(obs_space, act_space, cfg, self.device)
+        self.acting = cfg.agent.policy  # how evaluation drives (latent, action): as f1exp-eval
         r = cfg.agent.replay
         self.replay = Replay.from_config(r, obs_space, act_space, int(t.num_envs), int(cfg.seed))
         self.ratio = Ratio(float(t.train_ratio), int(r.batch * r.length))
@@ -54,7 +55,12 @@ class DreamerLearner:
         return Updates(len(metrics), metrics)
 
     def policy(self) -> DreamerPolicy:
-        return DreamerPolicy(self.agent, self.device, explore=False)
+        return DreamerPolicy(
+            self.agent,
+            self.device,
+            explore=self.acting.action == "sample",
+            latent=str(self.acting.latent),
+        )
 
     def start(self) -> dict[str, str]:
         # agent.compute_dtype: auto probes here, not within the first update's timing
