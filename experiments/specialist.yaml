@@ -7,7 +7,7 @@
 defaults:
   - override /track: circuit
   - override /sim: single_track
-  - override /reward: distance
+  - override /reward: distance_lap_crash   # a crash costs half a lap: speed is not worth it
   - override /model: cpu
 
 init_from: ${f1exp_repo:}/experiments/results/generalist/agent.pt
@@ -25,16 +25,18 @@ trainer:
   # few laps the world model overfits within tens of updates and the actor, trained in its
   # imagination, forgets how to drive (tried: collapsed after ~60 updates at train_after 2000)
   train_after: 20000
-agent:
-  opt:
-    lr: 4.0e-5           # the reference's rate: fine-tuning moves trained weights, gently
-    warmup: 1000         # updates (the reference's warm-up)
   eval_every: 5000
   checkpoint_every: 5000
   eval:
     tracks: [train]
-    episodes: 3          # seeds seed..seed+2: the lap must be clean on each
-    laps: 1
+    episodes: 3          # seeds seed..seed+2: best.pt must be clean on each
+    laps: 2              # from the standing start: the second is a flying lap, as the leaderboard
+agent:
+  opt:
+    lr: 4.0e-5           # the reference's rate: fine-tuning moves trained weights, gently
+    warmup: 1000         # updates (the reference's warm-up)
+  policy:
+    latent: mode         # evaluation drives on the latent's mode (measured: README, specialist)
 eval:
   time_limit: auto       # laps x the track's length / min_mean_speed
   min_mean_speed: 4.0    # m/s: the generalist's pace with margin (about 5.6 m/s on Spielberg)
