@@ -18,6 +18,7 @@ def test_every_preset_ships_in_the_wheel():
     table = tomllib.loads((REPO / "pyproject.toml").read_text())
     shipped = table["tool"]["hatch"]["build"]["targets"]["wheel"]["force-include"]
     presets = {p.relative_to(REPO).as_posix() for p in (REPO / "experiments").glob("*.yaml")}
+    presets.add("experiments/agents")  # each agent's sizes in a preset (experiments/agents/)
     assert presets <= set(shipped), f"add to force-include: {presets - set(shipped)}"
     assert {"conf", "sweeps"} <= set(shipped)
 
