@@ -15,3 +15,27 @@ grid:
   behind: 0.5          # m
   spacing: 1.5         # m, well over a car length (vehicle.length)
   stagger: 0.3         # m
+  # f1exp-race: which driver starts where (f1exp/evaluation/races.py): listed (race.drivers'
+  # order, the first on pole) | rotate (race j of a circuit shifts it by j) | drawn (from the seed)
+  order: listed
+
+# One race (f1exp-race, f1exp/evaluation/races.py): race.cars becomes the number of drivers.
+# Each driver is an agent=OPTION of conf/agent/ with, optionally, its policy's settings changed,
+# a checkpoint, a factor on its speed commands and a name for the tables
+# (f1exp/agents/drivers.py): {agent: pure_pursuit, speed_scale: 0.85, policy: {...}, name: pp}.
+drivers: []
+laps: 2                # the race's length; a car that finishes drives on until the race ends
+grace: 10.0            # s after the leader's finish that the others may still finish
+time_limit: auto       # s, or auto: laps x the track's length / min_mean_speed
+min_mean_speed: 1.0    # m/s: the slowest race pace time_limit=auto waits for
+# m of track one car must lead another by, having trailed it, for a pass to count: two cars side
+# by side swap places along the centreline back and forth without passing
+overtake_margin: 0.5
+# Opponents in make_env's single-car env (f1exp/envs/opponents.py): when the list is non-empty the
+# learner is car 0 of a multi-car env (race.cars = 1 + opponents) whose other cars these drive,
+# each a driver node as above: [{agent: pure_pursuit, speed_scale: 0.9}].
+opponents: []
+# What builds the opponents' drivers from their nodes (a _target_: the env names no agent in code).
+opponent_drivers:
+  _target_: f1exp.agents.drivers.build_drivers
+  _partial_: true
