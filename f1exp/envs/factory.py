@@ -55,6 +55,13 @@ def time_limit_value(value) -> float | str:
 
 
 def build_env(cfg: DictConfig, render_mode: str | None = None) -> RaceEnv:
+    """The single-car env of the config: a RaceEnv, or with race.opponents car 0 of a race
+    against them (f1exp.envs.opponents)."""
+    race = cfg.get("race")
+    if race is not None and race.get("opponents"):
+        from f1exp.envs.opponents import build_opponents_env
+
+        return build_opponents_env(cfg, render_mode)
     kwargs = race_env_kwargs(cfg, render_mode)
     sim_factory = kwargs.pop("sim_factory")
     return RaceEnv(sim_factory=lambda t: sim_factory(track=t), **kwargs)

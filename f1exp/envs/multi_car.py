@@ -148,8 +148,9 @@ class MultiCarEnv(ParallelEnv):
             info["contacts"] = [c.as_dict() for c in self.fleet.contacts(k)]
 
 
-def build_parallel_env(cfg) -> MultiCarEnv:
-    """The multi-car env from the composed config (the one make_env composes)."""
+def build_parallel_env(cfg, render_mode: str | None = None) -> MultiCarEnv:
+    """The multi-car env from the composed config (the one make_env composes); `render_mode`:
+    each car's RaceEnv's (its render() draws that car)."""
     from f1exp.envs.factory import build_track, race_env_kwargs
     from f1exp.sim.fleet import build_fleet
 
@@ -160,7 +161,7 @@ def build_parallel_env(cfg) -> MultiCarEnv:
         )
     rules = RaceRules.from_config(cfg.race)
     track = build_track(cfg.track)
-    kwargs = [race_env_kwargs(cfg, track=track) for _ in range(rules.cars)]
+    kwargs = [race_env_kwargs(cfg, render_mode, track=track) for _ in range(rules.cars)]
     first = kwargs[0]
     fleet = build_fleet(
         cfg.sim,
