@@ -25,7 +25,7 @@ FLOORS = [
     ["training"],
     ["ros"],
     ["sweep", "_plugins"],  # _plugins: the launchers Hydra loads from hydra_plugins
-    ["train", "evaluate", "report", "leaderboard", "__init__"],
+    ["train", "evaluate", "report", "leaderboard", "race", "__init__"],
 ]
 FLOOR = {name: level for level, names in enumerate(FLOORS) for name in names}
 DOTTED = re.compile(r"f1exp(\.[A-Za-z_]\w*)+")  # a module or a `_target_` below it

@@ -39,3 +39,8 @@ opponents: []
 opponent_drivers:
   _target_: f1exp.agents.drivers.build_drivers
   _partial_: true
+# f1exp-race (experiments/race.yaml): the circuits raced (null: the configured track; with
+# track=circuit a list of names), the races per circuit (race j with seed + j), the folder.
+circuits: null
+seeds: 1
+out: null              # null: the run directory

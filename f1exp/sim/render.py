@@ -234,3 +234,43 @@ def save_trajectory_png(
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, bbox_inches="tight")
     return out
+
+
+# One colour per car of a race, in car order (picture and video alike), then repeated.
+CAR_COLORS = ((220, 40, 40), (60, 140, 255), (250, 200, 40), (170, 80, 220), (255, 130, 200))
+
+
+def car_color(k: int) -> tuple[int, int, int]:
+    return CAR_COLORS[k % len(CAR_COLORS)]
+
+
+def save_race_png(
+    track, paths: list[np.ndarray], labels: list[str], path: str | Path, title: str = "",
+    *, pixels: int = 1000, dpi: int = 100,
+) -> Path:  # fmt: skip
+    """A race's picture: the track and each car's path (N, 2) in its colour (CAR_COLORS), a
+    legend of `labels`, metres on the axes."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    xmin, ymin, xmax, ymax = track.bounds()
+    aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
+    w, h = (pixels, max(1, int(pixels * aspect))) if aspect <= 1 else (
+        max(1, int(pixels / aspect)), pixels)  # fmt: skip
+    view = _View(track.bounds(), w, h, margin_px=0)
+    background = render_topdown(track, None, width=w, height=h, margin_px=0)
+    fig = Figure(figsize=(w / dpi + 2.0, h / dpi + 1.0), dpi=dpi)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.imshow(background, extent=view.extent(), interpolation="nearest")
+    for k, (xy, label) in enumerate(zip(paths, labels, strict=True)):
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        ax.plot(xy[:, 0], xy[:, 1], color=np.array(car_color(k)) / 255, lw=1.5, label=label)
+    ax.legend(loc="best", fontsize="small")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, bbox_inches="tight")
+    return out
