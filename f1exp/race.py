@@ -83,8 +83,9 @@ def races(cfg: DictConfig, run_dir: Path) -> dict:
                 log.info("%s seed %d: %s", result.circuit, seed, order)
                 (out / "races.md").write_text(markdown(done, labels, title))
                 write_csv(done, out / "races.csv")
-                save_race_png(env.track, [c.trajectory for c in result.cars],
-                              [c.driver for c in result.cars],
+                # one colour per driver over all races (not per grid slot)
+                cars = sorted(result.cars, key=lambda c: labels.index(c.driver))
+                save_race_png(env.track, [c.trajectory for c in cars], [c.driver for c in cars],
                               out / "races" / f"{safe_name(result.circuit)}_{seed}.png",
                               f"{result.circuit}, seed {seed}")  # fmt: skip
         finally:
