@@ -6,9 +6,10 @@ Writes races.md and races.csv (a row per car of every race: finishing position, 
 race time, gap to the winner, overtakes, contacts by cause; and the totals per driver: finished,
 wins, the share of races finished ahead of each other driver, contacts per race), results.json
 (provenance and every race) and races/CIRCUIT_SEED.png (each car's path in its colour) to
-race.out or the run directory. Returns the first driver's mean finishing position to Hydra.
-Its config is f1exp's with the preset experiments/race.yaml, which main() chooses unless the
-command line names another preset.
+race.out or the run directory; with eval.video=true also CIRCUIT_SEED.mp4 and .gif of every
+race (eval.video_* as for f1exp-eval; the follow view on the leader). Returns the first
+driver's mean finishing position to Hydra. Its config is f1exp's with the preset
+experiments/race.yaml, which main() chooses unless the command line names another preset.
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ def races(cfg: DictConfig, run_dir: Path) -> dict:
     from f1exp.evaluation.leaderboard import name_circuit
     from f1exp.evaluation.provenance import provenance
     from f1exp.evaluation.race_report import markdown, totals, write_csv
+    from f1exp.evaluation.race_video import race_video
     from f1exp.evaluation.races import RaceSettings, grid_order, race_config, run_race
     from f1exp.evaluation.video import safe_name
     from f1exp.sim.render import save_race_png
@@ -63,6 +65,8 @@ def races(cfg: DictConfig, run_dir: Path) -> dict:
     sim = hydra_cfg.runtime.choices.get("sim") if hydra_cfg else None
     out = Path(cfg.race.out) if cfg.race.out is not None else run_dir
     out.mkdir(parents=True, exist_ok=True)
+    # eval.video: each race's MP4 and GIF in eval.video_dir, else beside the tables
+    video_dir = Path(cfg.eval.video_dir) if cfg.eval.video_dir is not None else out
     title = f"{' vs '.join(labels)} on sim={sim or cfg.sim._target_}, {settings.laps} laps"
     done = []
     for name in race_circuits(cfg):
@@ -76,8 +80,13 @@ def races(cfg: DictConfig, run_dir: Path) -> dict:
             for j in range(seeds):
                 seed = int(cfg.seed) + j
                 grid = grid_order(settings.grid_order, len(nodes), j, seed)
+                stem = f"{safe_name(env.track.name)}_{seed}"
+                video = race_video(cfg.eval, video_dir, stem, [labels[g] for g in grid], grid,
+                                   settings.laps, env.fleet.control_dt)  # fmt: skip
                 result = run_race(env, [drivers[g] for g in grid], [labels[g] for g in grid],
-                                  settings, seed)  # fmt: skip
+                                  settings, seed, on_frame=video)  # fmt: skip
+                if video is not None:
+                    log.info("video: %s", ", ".join(str(p) for p in video.finish()))
                 done.append(result)
                 order = ", ".join(f"{c.driver} ({c.result})" for c in result.by_position())
                 log.info("%s seed %d: %s", result.circuit, seed, order)

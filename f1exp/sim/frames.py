@@ -116,6 +116,21 @@ class FrameDrawer:
             self._text(img, list(lines))
         return img
 
+    def cars_frame(self, track, poses, footprint, colors, follow: int = 0, lines=()) -> np.ndarray:
+        """(height, width, 3) uint8: several cars, car k at poses[k] in colors[k], no paths and
+        no LiDAR; the follow view centred on car `follow` (a race's leader). The one-car
+        `frame` is left as it is: a race is drawn by this one alone."""
+        if track is not self._track:
+            self._track, self._road = track, self._rasterise(track)
+        self._trail_of = None  # a later `frame` starts its path on a fresh copy of the road
+        self._canvas = self._road  # nothing painted on it: the window below is a copy
+        img, to_px = self._window(np.asarray(poses[follow], dtype=np.float64))
+        for pose, color in zip(poses, colors, strict=True):
+            _fill_box(img, to_px(footprint.corners(np.asarray(pose, np.float64))), color)
+        if lines:
+            self._text(img, list(lines))
+        return img
+
     # -- the picture under the car -------------------------------------------------------------
 
     def _rasterise(self, track) -> np.ndarray:
@@ -203,9 +218,10 @@ def _fill_box(img: np.ndarray, corners_px: np.ndarray, color) -> None:
 def palette_colors() -> np.ndarray:
     """(n <= 256, 3) uint8: every colour a frame is drawn in, their blends and a grey ramp, so
     that a GIF can use one palette for all its frames (no flicker, no per-frame quantising)."""
-    from f1exp.sim.render import SPEED_RAMP
+    from f1exp.sim.render import CAR_COLORS, SPEED_RAMP
 
     named = [OFF_ROAD, ROAD, WALL, CAR, RAY, HIT, PATH, TEXT, *SPEED_RAMP.astype(int).tolist()]
+    named += [c for c in CAR_COLORS if c not in named]  # a race's cars
     named += [tuple(int(c * TEXT_SHADE) for c in rgb) for rgb in (OFF_ROAD, ROAD, WALL, PATH)]
     base = np.array(named, dtype=np.float64)
     blends = [

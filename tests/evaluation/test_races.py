@@ -152,3 +152,29 @@ def test_f1exp_race_end_to_end_on_the_oval(tmp_path):
     assert len(results["races"]) == 2 and set(results["totals"]["ahead"]) == poles
     assert (run / "races" / "oval_0.png").stat().st_size > 0
     assert "## Totals over 2 races" in (run / "races.md").read_text()
+
+
+def test_a_race_video_draws_every_car_in_its_colour(tmp_path):
+    from f1exp.evaluation.race_video import race_video
+    from f1exp.sim.render import car_color
+
+    cfg = race_config(oval_config("race.time_limit=1.0", "eval.video=true", "eval.video_fps=5",
+                                  "eval.video_width=320", "eval.video_height=240"), 2)  # fmt: skip
+    env = build_parallel_env(cfg)
+    actions = env.seats[0].actions
+    try:
+        video = race_video(cfg.eval, tmp_path, "race", ["a", "b"], [1, 0], 1, env.fleet.control_dt)
+        run_race(env, [Fixed(actions, 1.0), Fixed(actions, 1.0)], ["a", "b"],
+                 RaceSettings.from_config(cfg.race), seed=0, on_frame=video)  # fmt: skip
+        paths = video.finish()
+    finally:
+        env.close()
+    import imageio.v3 as iio
+
+    assert [p.name for p in paths] == ["race.mp4", "race.gif"]
+    frames = iio.imread(paths[0], index=None)
+    assert frames.shape == (6, 240, 320, 3)  # reset + 25 steps at a frame every 5th
+    first = iio.imread(paths[0], index=0).reshape(-1, 3).astype(int)
+    for k in (0, 1):  # car 0 drawn in driver 1's colour, car 1 in driver 0's
+        near = np.abs(first - np.array(car_color(k))).max(axis=1) < 40
+        assert near.sum() > 20
