@@ -13,7 +13,8 @@
   (collision: a wall; car_contact: at fault in a car-car contact, race.contact=end;
   wrong_way);
 - contacts: each onset of a contact (a wall, or car j), with its cause and fault, counted
-  while the car races (a contact lasting several steps counts once).
+  in the car's own record while it races (a contact lasting several steps counts once); the
+  race's car-car contacts (`collisions`) once each, while either car races.
 
 `results()` gives each car's result: finishers first by race time, then the others by
 distance driven; a car that has not finished when the race ends is out with `grace` (the
@@ -85,6 +86,8 @@ class Standings:
         self.overtakes: list[Overtake] = []
         self.contacts = [{"wall": 0, "car": 0, "car_at_fault": 0} for _ in range(cars)]
         self._touching: list[set] = [set() for _ in range(cars)]
+        self.collisions: list[tuple[float, int, int]] = []  # (time, i, j): car-car, once each
+        self._pairs: set = set()
         self.paths: list[list] = [[] for _ in range(cars)]
         self.speeds: list[list] = [[] for _ in range(cars)]
         self._ahead = np.zeros((cars, cars), dtype=bool)  # _ahead[i, j]: i ahead of j
@@ -103,6 +106,7 @@ class Standings:
     def step(self, time: float, infos: dict[int, dict], ended: dict[int, str | None]) -> None:
         """One step: `infos` of the cars the env stepped (by index), `ended` those whose episode
         ended at it, with the env's end reason (None: a contact rule ended it)."""
+        self._count_collisions(time, infos)
         for k, info in infos.items():
             if self.racing(k):
                 self._count_contacts(k, info["contacts"])
@@ -131,6 +135,22 @@ class Standings:
                 self.contacts[k]["car"] += 1
                 self.contacts[k]["car_at_fault"] += bool(c["at_fault"])
         self._touching[k] = now
+
+    def _count_collisions(self, time: float, infos: dict[int, dict]) -> None:
+        """The race's car-car contacts, each once (both cars see it): the onsets of touching
+        pairs of which at least one car races (a finished car driving on into one that races
+        counts; two cars out, touching, do not)."""
+        now = {
+            frozenset((k, c["other"]))
+            for k, info in infos.items()
+            for c in info["contacts"]
+            if c["cause"] == "car"
+        }
+        for pair in now - self._pairs:
+            i, j = sorted(pair)
+            if self.racing(i) or self.racing(j):
+                self.collisions.append((time, i, j))
+        self._pairs = now
 
     def _passes(self, time: float) -> None:
         p = self.progress

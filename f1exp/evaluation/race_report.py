@@ -40,8 +40,8 @@ def race_rows(races: list[RaceResult]) -> list[dict]:
 
 def totals(races: list[RaceResult], drivers: list[str]) -> dict:
     """Per driver: races, finished, wins, mean position, overtakes; `ahead[a][b]`, the share of
-    races a was classified ahead of b; and car contacts per race (each counted once, not once
-    per car) and wall contacts per race."""
+    races a was classified ahead of b; and per race the car-car contacts (each once, not once
+    per car), the wall contacts and the overtakes."""
     per = {}
     for d in drivers:
         cars = [c for r in races for c in r.cars if c.driver == d]
@@ -66,8 +66,7 @@ def totals(races: list[RaceResult], drivers: list[str]) -> dict:
         "races": len(races),
         "drivers": per,
         "ahead": ahead,
-        # a car-car contact is seen by both cars: halve the sum to count it once
-        "car_contacts_per_race": sum(c.car_contacts for r in races for c in r.cars) / 2 / n,
+        "car_contacts_per_race": sum(r.car_contacts for r in races) / n,
         "wall_contacts_per_race": sum(c.wall_contacts for r in races for c in r.cars) / n,
         "overtakes_per_race": sum(len(r.overtakes) for r in races) / n,
     }

@@ -109,6 +109,7 @@ class RaceResult:
     time: float  # s of racing
     cars: list[CarResult]
     overtakes: list[Overtake] = field(default_factory=list)
+    car_contacts: int = 0  # car-car contacts of the race, each once
 
     def by_position(self) -> list[CarResult]:
         return sorted(self.cars, key=lambda c: c.position)
@@ -120,6 +121,7 @@ class RaceResult:
             "laps": self.laps,
             "ended_by": self.ended_by,
             "time": self.time,
+            "car_contacts": self.car_contacts,
             "cars": [c.to_json() for c in self.cars],
             "overtakes": [
                 {"time": o.time, "by": self.cars[o.by].driver, "on": self.cars[o.on].driver}
@@ -191,4 +193,5 @@ def run_race(
         time=time,
         cars=cars,
         overtakes=list(standings.overtakes),
+        car_contacts=len(standings.collisions),
     )

@@ -52,6 +52,7 @@ def test_passing_a_car_that_is_out_is_no_overtake_and_contacts_count_once():
     s.step(0.2, {1: info(0.05)}, {})
     assert s.overtakes == [] and s.out == ["car_contact", None]
     assert s.contacts[0] == {"wall": 0, "car": 1, "car_at_fault": 0}
+    assert s.collisions == [(0.1, 0, 1)]  # once for the race, though car 1 saw no contact
     results = s.results(["a", "b"], [1, 2], "time_limit")
     assert [(r.position, r.result) for r in results] == [(2, "car_contact"), (1, "time_limit")]
 
