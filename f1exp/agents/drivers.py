@@ -98,7 +98,10 @@ def build_driver(cfg: DictConfig, node, key: str, observation_space=None) -> Pol
     node = driver_node(node, key)
     one = driver_config(cfg, node)
     context = policy_context(one, observation_space)
-    policy = build_policy(one, context=context)
+    try:
+        policy = build_policy(one, context=context)
+    except (ValueError, TypeError, FileNotFoundError) as err:  # which driver, for the user
+        raise ValueError(f"{key} (agent={node.agent}): {err}") from err
     scale = float(node.get("speed_scale", 1.0))
     return policy if scale == 1.0 else SpeedScaled(policy, scale, context.actions)
 
