@@ -3,7 +3,11 @@ other cars those drivers drive; it passes gymnasium's check_env and repeats with
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
+import pytest
 from gymnasium.utils.env_checker import check_env
 
 import f1exp
@@ -39,3 +43,14 @@ def test_the_opponent_drives_and_the_learner_sees_the_race():
         assert "contacts" in info and isinstance(reward, float)
     finally:
         env.close()
+
+
+@pytest.mark.integration
+def test_f1exp_train_runs_against_opponents_unchanged(tmp_path):
+    cmd = [sys.executable, "-m", "f1exp.train", "experiments=smoke", f"hydra.run.dir={tmp_path}",
+           "trainer.torch_threads=1", "race.opponents=[{agent: ftg, speed_scale: 0.8}]",
+           "trainer.steps=200", "trainer.prefill_steps=200", "trainer.eval_every=200",
+           "trainer.train_after=1000000", "eval.episodes=1"]  # fmt: skip
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "done: 200 env steps" in done.stderr + done.stdout
