@@ -4,3 +4,4 @@ _target_: f1exp.training.tensorboard.TensorBoardLogger
 _partial_: true
 dir: tb
 flush_secs: 10
+bar_seconds: 1.0   # the progress bar redraws at most this often (it moves every env step)

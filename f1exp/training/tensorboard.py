@@ -19,7 +19,13 @@ class TensorBoardLogger:
     """`logger=tensorboard` (conf/logger/tensorboard.yaml): events under run_dir / dir."""
 
     def __init__(
-        self, run_dir: Path, total_steps: int, dir: str, flush_secs: int, start_step: int = 0
+        self,
+        run_dir: Path,
+        total_steps: int,
+        dir: str,
+        flush_secs: int,
+        start_step: int = 0,
+        bar_seconds: float = 1.0,
     ):
         from torch.utils.tensorboard import SummaryWriter
         from tqdm import tqdm
@@ -31,7 +37,15 @@ class TensorBoardLogger:
             purge_step=start_step + 1 if start_step > 0 else None,
             flush_secs=int(flush_secs),
         )
-        self.bar = tqdm(total=total_steps, initial=start_step, unit="step", dynamic_ncols=True)
+        # redrawn at most every bar_seconds however often the trainer moves it: moving it every
+        # env step costs an integer add and a clock read
+        self.bar = tqdm(
+            total=total_steps,
+            initial=start_step,
+            unit="step",
+            dynamic_ncols=True,
+            mininterval=float(bar_seconds),
+        )
         self._means: dict[str, list[float]] = defaultdict(list)
         self._postfix: dict[str, str] = {}
         self._rate_step, self._rate_time, self._rate_updates = start_step, time.time(), 0
@@ -70,6 +84,7 @@ class TensorBoardLogger:
         self.scalar("perf/updates_per_s", ups, step)
         self._rate_step, self._rate_time, self._rate_updates = step, now, updates
         self._postfix["upd/s"] = f"{ups:.2f}"
+        self.bar.set_postfix(self._postfix, refresh=False)  # shown at the bar's next redraw
         return sps, ups
 
     def image(self, tag: str, image_hwc: np.ndarray, step: int) -> None:
@@ -87,9 +102,12 @@ class TensorBoardLogger:
         self.writer.file_writer.add_summary(summary, step)
 
     def progress(self, step: int, **postfix: str) -> None:
-        self._postfix.update(postfix)
-        self.bar.n = step
-        self.bar.set_postfix(self._postfix, refresh=True)
+        """Move the bar to `step` (called every env step); tqdm redraws it when mininterval
+        has passed, with the latest postfix."""
+        if postfix:
+            self._postfix.update(postfix)
+            self.bar.set_postfix(self._postfix, refresh=False)
+        self.bar.update(step - self.bar.n)
 
     def close(self) -> None:
         self.writer.flush()

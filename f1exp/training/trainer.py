@@ -181,11 +181,10 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                     for name, value in ep.domain.items():  # randomize=...: the episode's car
                         logger.scalar(f"domain/{name}", value, step)
                     logger.progress(step, progress=f"{ep.progress:.2f}")
-
+                logger.progress(step)  # every env step: tqdm redraws at most every bar_seconds
                 if log_due(step):
                     logger.write_means(step)
                     logger.rates(step, counters.updates)
-                    logger.progress(step)
                 if eval_due(step):
                     final = evaluate(step)
                     if first_lap_step is None and final["total_laps"] > 0:
