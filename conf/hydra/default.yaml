@@ -9,13 +9,19 @@ job:
   config:
     override_dirname:
       exclude_keys: [sweeps, experiments, resume]
-# At the end of every sweep: report.md, runs.csv, curves.png in its folder (f1exp/sweep/report.py)
+      # Hydra's default joins overrides with commas, which the shell, CSV and the sweep syntax
+      # (seed=0,1) all read as lists: 3_encoder=mlp__seed=1, not 3_encoder=mlp,seed=1
+      item_sep: __
+      kv_sep: "="
+# At the end of every sweep: report.md, runs.csv, curves.png, profile.png in its folder
+# (f1exp/sweep/report.py): interquartile means with stratified bootstrap intervals (rliable)
 callbacks:
   sweep_report:
     _target_: f1exp.sweep.callbacks.SweepReport
     confidence: 0.95   # of the bootstrap interval over a group's runs
     resamples: 10000
     seed: 0
+    min_runs: 3        # fewer runs in a group: their values, no interval
 # f1exp-train --help / f1exp-eval --help
 help:
   app_name: f1exp-${hydra.job.name}
