@@ -5,8 +5,8 @@
 
 Each RUN_DIR is a training run directory or a folder holding many (a multirun): every run found
 below it is drawn; with --group, runs are grouped by that config group or key (as each run
-recorded it when it started) and drawn as the mean with a 95 % bootstrap band. f1exp-report
-draws the same picture with its tables.
+recorded it when it started) and drawn as each run thin and the group's median with its runs'
+min-max band. f1exp-report draws the same picture with its tables.
 """
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ import argparse
 from pathlib import Path
 
 from f1exp.sweep.curves import plot_groups
-from f1exp.sweep.report import Bootstrap
 from f1exp.sweep.runs import find_runs
 
 
@@ -31,7 +30,7 @@ def main() -> None:
     if not runs:
         raise SystemExit(f"no TensorBoard event files under {[str(p) for p in args.paths]}")
     groups = {r.path: r.group(args.group) for r in runs}
-    plot_groups(runs, groups, args.out, Bootstrap())
+    plot_groups(runs, groups, args.out)
     print(f"wrote {args.out} from {len(runs)} run(s)")
 
 

@@ -1,9 +1,11 @@
 """`f1exp-report SWEEP_OR_RUN_DIR [...] [--group KEY] [--out DIR]`: the sweep report.
 
 Reads every run below the folders (each run's run.json and TensorBoard events) and writes
-report.md (per group: final evaluation with a bootstrap confidence interval over seeds, env
-steps and training minutes to the first clean lap, updates/s; failed and unfinished runs),
-runs.csv (one row per run) and curves.png. Groups: by default the runs that differ only in
+report.md (per group: final evaluation as the interquartile mean with a stratified bootstrap
+confidence interval over seeds (rliable; from 3 runs on, below that the values), env steps and
+training minutes to the first clean lap, updates/s; failed and unfinished runs), runs.csv (one
+row per run), curves.png (each run, the group's median and min-max band) and profile.png (the
+fraction of runs beyond each final progress). Groups: by default the runs that differ only in
 their seed; `--group encoder` (a config group) or `--group agent.opt.lr` (any config key) as
 each run recorded it when it started.
 """
@@ -33,6 +35,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--confidence", type=float, default=0.95, help="of the bootstrap interval")
     ap.add_argument("--resamples", type=int, default=10000, help="bootstrap resamples")
     ap.add_argument("--seed", type=int, default=0, help="of the bootstrap resampling")
+    ap.add_argument(
+        "--min-runs", type=int, default=3, help="fewer runs in a group: the values, no interval"
+    )
     args = ap.parse_args(argv)
     from f1exp.sweep.report import Bootstrap, write_report
     from f1exp.sweep.runs import find_runs
@@ -42,7 +47,7 @@ def main(argv: list[str] | None = None) -> None:
         runs = find_runs(args.paths)
         if not runs:
             raise FileNotFoundError(f"no runs (run.json or TensorBoard events) under {args.paths}")
-        ci = Bootstrap(args.confidence, args.resamples, args.seed)
+        ci = Bootstrap(args.confidence, args.resamples, args.seed, args.min_runs)
         paths = write_report(runs, args.group, out, ci)
     except (OSError, ValueError) as err:
         if os.environ.get(DEBUG):

@@ -1,6 +1,7 @@
 """The Hydra callback that leaves a report in every sweep's folder (conf/hydra/default.yaml).
 
-At the end of a multirun it writes report.md, runs.csv and curves.png (f1exp/sweep/report.py)
+At the end of a multirun it writes report.md, runs.csv, curves.png and profile.png
+(f1exp/sweep/report.py)
 from the jobs' own run records: every job, its overrides, status and objective, the failed
 ones with their reason. A sweep in which a job failed ends with Hydra raising that job's error
 instead of calling on_multirun_end, so the entry points call `write_pending` on their way out.
@@ -20,10 +21,10 @@ _pending: list = []  # (sweep folder, Bootstrap) of the multirun under way in th
 
 
 class SweepReport(Callback):
-    def __init__(self, confidence: float, resamples: int, seed: int) -> None:
+    def __init__(self, confidence: float, resamples: int, seed: int, min_runs: int) -> None:
         from f1exp.sweep.report import Bootstrap
 
-        self.ci = Bootstrap(confidence, resamples, seed)
+        self.ci = Bootstrap(confidence, resamples, seed, min_runs)
 
     def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
         _pending[:] = [(Path(config.hydra.sweep.dir), self.ci)]

@@ -1,28 +1,39 @@
-"""Learning curves of a sweep's groups: the mean over the group's runs and its bootstrap band,
-against env steps, one panel per tag."""
+"""Learning curves of a sweep's groups against env steps, one panel per tag: each run's own
+curve thin, the group's median thick with the band between its runs' lowest and highest value
+(min-max: with a handful of seeds a quantile band would only restate them)."""
 
 from __future__ import annotations
 
+import warnings
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
-from f1exp.sweep.stats import bootstrap_band
-
 TAGS = ("eval/progress", "episode/progress", "eval/lap_time", "episode/return")
+POINTS = 200  # of the common step grid the runs' curves are interpolated onto
+CAPTION = "thin: each run; thick: the group's median; band: the runs' min-max"
 
 
-def group_curves(curves: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
-    """The runs' curves on one grid of steps, up to where the shortest run got (no run is
-    extended past its own last point)."""
-    end = min(c[0][-1] for c in curves)
-    grid = np.unique(np.concatenate([c[0] for c in curves]))
-    grid = grid[grid <= end]
-    return grid, np.stack([np.interp(grid, c[0], c[1]) for c in curves])
+def group_curves(
+    curves: list[tuple[np.ndarray, np.ndarray]], points: int = POINTS
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(grid, runs x grid, median, low, high): every run interpolated onto one grid of steps
+    from the first run's start to the last run's end. A run counts only within its own steps
+    (no run is extended past its last point), so a short run does not cut the others short."""
+    start = min(float(s[0]) for s, _ in curves)
+    end = max(float(s[-1]) for s, _ in curves)
+    grid = np.linspace(start, end, points) if end > start else np.array([start])
+    ys = np.stack([
+        np.where((grid >= s[0]) & (grid <= s[-1]), np.interp(grid, s, v), np.nan)
+        for s, v in curves
+    ])  # fmt: skip
+    with warnings.catch_warnings():  # no run covers a point: NaN there, drawn as a gap
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return grid, ys, np.nanmedian(ys, 0), np.nanmin(ys, 0), np.nanmax(ys, 0)
 
 
-def plot_groups(runs, groups: dict[Path, str], out: Path, ci, tags=TAGS) -> bool:
+def plot_groups(runs, groups: dict[Path, str], out: Path, tags=TAGS) -> bool:
     """curves.png; False (nothing written) when no run has any of the tags."""
     import matplotlib
 
@@ -33,23 +44,29 @@ def plot_groups(runs, groups: dict[Path, str], out: Path, ci, tags=TAGS) -> bool
     present = [t for t in tags if any(t in s for _, s in data)]
     if not present:
         return False
-    fig, axes = plt.subplots(1, len(present), figsize=(5 * len(present), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(present), figsize=(5 * len(present), 4.3), squeeze=False)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, tag in zip(axes[0], present, strict=True):
         by_group = defaultdict(list)
         for name, scalars in data:
             if tag in scalars:
                 by_group[name].append(scalars[tag][:2])
-        for name, curves in sorted(by_group.items()):
-            grid, ys = group_curves(curves)
-            mean, low, high = bootstrap_band(ys, ci.confidence, ci.resamples, ci.seed)
-            marker = "o" if len(grid) <= 12 else None  # a few evaluations: points, not a line
-            ax.plot(grid, mean, marker=marker, label=f"{name} (n={len(curves)})")
+        for k, (name, curves) in enumerate(sorted(by_group.items())):
+            colour = colours[k % len(colours)]
+            for steps, values in curves:  # the run's own points, not the grid's
+                few = len(steps) <= 12  # a few evaluations: points, not a line
+                ax.plot(steps, values, color=colour, lw=0.7, alpha=0.5, marker="." if few else None)
+            grid, _, median, low, high = group_curves(curves)
+            marker = "o" if len(grid) == 1 else None
+            ax.plot(grid, median, color=colour, lw=2, marker=marker,
+                    label=f"{name} (n={len(curves)})")  # fmt: skip
             if len(curves) > 1:
-                ax.fill_between(grid, low, high, alpha=0.2)
+                ax.fill_between(grid, low, high, color=colour, alpha=0.2)
         ax.set_title(tag)
         ax.set_xlabel("env steps")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
+    fig.suptitle(CAPTION, fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)

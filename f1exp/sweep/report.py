@@ -1,8 +1,10 @@
 """The sweep report: per run and per group (the runs that differ only in their seed, or the
-runs sharing the value of a config group or key), the final evaluation with a bootstrap 95 %
-confidence interval over seeds, the env steps and training minutes to the first clean lap,
+runs sharing the value of a config group or key), the final evaluation as the interquartile
+mean with a stratified bootstrap 95 % confidence interval over seeds (rliable; the values
+themselves below 3 runs), the env steps and training minutes to the first clean lap,
 updates/s; failed and unfinished runs listed with their reason. Written as report.md,
-runs.csv and curves.png (f1exp-report; Hydra's sweeps write it into their folder at the end)."""
+runs.csv, curves.png and profile.png (f1exp-report; Hydra's sweeps write it into their folder
+at the end)."""
 
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from f1exp.sweep.runs import Run, first_clean_lap, last
-from f1exp.sweep.stats import bootstrap_ci
+from f1exp.sweep.stats import Estimate, iqm_interval
 
 COLUMNS = (
     "run", "status", "group", "seed", "env_steps", "objective", "final_progress",
@@ -25,12 +27,26 @@ COLUMNS = (
 
 @dataclass
 class Bootstrap:
+    """How a group's numbers are summarised (conf/hydra/default.yaml sweep_report, or
+    f1exp-report's options)."""
+
     confidence: float = 0.95
     resamples: int = 10000
     seed: int = 0
+    min_runs: int = 3  # fewer runs: their values, no interval
 
-    def __call__(self, values) -> tuple[float, float, float] | None:
-        return bootstrap_ci(values, self.confidence, self.resamples, self.seed)
+    def __call__(self, values) -> Estimate | None:
+        return iqm_interval(values, self.confidence, self.resamples, self.seed, self.min_runs)
+
+    def text(self, values, fmt: str) -> str:
+        """ "IQM [low, high]", or the values themselves where the runs are too few."""
+        est = self(values)
+        if est is None:
+            return "-"
+        if est.low is None:
+            shown = ", ".join(fmt.format(v) for v in est.values)
+            return f"{shown} (n < {self.min_runs}: no interval)"
+        return f"{fmt.format(est.iqm)} [{fmt.format(est.low)}, {fmt.format(est.high)}]"
 
 
 def run_row(run: Run, group: str) -> dict:
@@ -77,24 +93,13 @@ def rows_of(runs: list[Run], key: str | None) -> list[dict]:
     return [run_row(r, names[r.path]) for r in runs]
 
 
-def _fmt(stat, fmt: str) -> str:
-    if stat is None:
-        return "-"
-    mean, low, high = stat
-    return (
-        fmt.format(mean)
-        if low == high
-        else f"{fmt.format(mean)} [{fmt.format(low)}, {fmt.format(high)}]"
-    )
-
-
 def group_table(rows: list[dict], ci: Bootstrap) -> str:
     by_group = defaultdict(list)
     for row in rows:
         by_group[row["group"]].append(row)
     pct = f"{ci.confidence:.0%}"
     lines = [
-        f"| group | runs done | final eval progress [{pct} CI] | final eval lap time, s "
+        f"| group | runs done | final eval progress, IQM [{pct} CI] | final eval lap time, s "
         f"| env steps to first clean lap | training minutes to first clean lap | updates/s "
         f"| objective |",
         "|---|---|---|---|---|---|---|---|",
@@ -106,13 +111,13 @@ def group_table(rows: list[dict], ci: Bootstrap) -> str:
         cells = [
             name,
             f"{len(done)} of {len(group)}",
-            _fmt(ci([r["final_progress"] for r in done]), "{:.2f}"),
-            f"{_fmt(ci(timed), '{:.1f}')} ({len(timed)} lapped)" if timed else "no lap",
-            f"{_fmt(ci([r['first_lap_step'] for r in lapped]), '{:,.0f}')} "
+            ci.text([r["final_progress"] for r in done], "{:.2f}"),
+            f"{ci.text(timed, '{:.1f}')} ({len(timed)} lapped)" if timed else "no lap",
+            f"{ci.text([r['first_lap_step'] for r in lapped], '{:,.0f}')} "
             f"({len(lapped)} of {len(done)})",
-            _fmt(ci([r["first_lap_minutes"] for r in lapped]), "{:.1f}"),
-            _fmt(ci([r["updates_per_s"] for r in done]), "{:.2f}"),
-            _fmt(ci([r["objective"] for r in done]), "{:.3f}"),
+            ci.text([r["first_lap_minutes"] for r in lapped], "{:.1f}"),
+            ci.text([r["updates_per_s"] for r in done], "{:.2f}"),
+            ci.text([r["objective"] for r in done], "{:.3f}"),
         ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -134,6 +139,7 @@ def problems(rows: list[dict]) -> str:
 def write_report(runs: list[Run], key: str | None, out: Path, ci: Bootstrap) -> dict:
     """report.md, runs.csv and curves.png in `out`; returns their paths."""
     from f1exp.sweep.curves import plot_groups
+    from f1exp.sweep.profile import plot_profiles
 
     out.mkdir(parents=True, exist_ok=True)
     rows = rows_of(runs, key)
@@ -141,10 +147,13 @@ def write_report(runs: list[Run], key: str | None, out: Path, ci: Bootstrap) -> 
     text = [
         f"# Sweep report: {len(rows)} run(s), grouped by {grouped_by}",
         "",
-        f"Means with a {ci.confidence:.0%} percentile bootstrap interval over the group's runs "
-        f"({ci.resamples} resamples); one run gives no interval. First clean lap: the first "
-        "evaluation with a lap and no collision; minutes are training wall-clock over every "
-        "session of the run.",
+        "Interquartile means (the mean of the middle 50 % of the group's runs) with a "
+        f"{ci.confidence:.0%} stratified percentile bootstrap interval ({ci.resamples} "
+        f"resamples, rliable); under {ci.min_runs} runs the runs' own values and no interval. "
+        "First clean lap: the first evaluation with a lap and no collision; minutes are "
+        "training wall-clock over every session of the run. curves.png: each run thin, the "
+        "group's median thick, the band its runs' min-max; profile.png: the fraction of a "
+        "group's runs whose final evaluation progress exceeds each value.",
         "",
         group_table(rows, ci),
         "",
@@ -153,13 +162,20 @@ def write_report(runs: list[Run], key: str | None, out: Path, ci: Bootstrap) -> 
         problems(rows),
         "",
     ]
-    paths = {"markdown": out / "report.md", "csv": out / "runs.csv", "png": out / "curves.png"}
+    paths = {
+        "markdown": out / "report.md",
+        "csv": out / "runs.csv",
+        "png": out / "curves.png",
+        "profile": out / "profile.png",
+    }
     paths["markdown"].write_text("\n".join(text))
     with paths["csv"].open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS)
         writer.writeheader()
         writer.writerows(rows)
     groups = {r.path: row["group"] for r, row in zip(runs, rows, strict=True)}
-    if not plot_groups(runs, groups, paths["png"], ci):
+    if not plot_groups(runs, groups, paths["png"]):
         del paths["png"]  # no run has curves (evaluation runs)
+    if not plot_profiles(rows, paths["profile"]):
+        del paths["profile"]  # no run finished with an evaluation
     return paths

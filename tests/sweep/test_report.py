@@ -1,5 +1,6 @@
 """The sweep report from runs written as the trainer writes them: run.json records and real
-TensorBoard event files, read back; numbers checked against hand-computed means."""
+TensorBoard event files, read back; numbers checked against hand-computed interquartile
+means, and no interval from fewer than 3 runs."""
 
 import csv
 import subprocess
@@ -58,11 +59,12 @@ def test_groups_means_intervals_and_the_runs_that_did_not_finish(sweep, tmp_path
     mlp = next(line for line in text.splitlines() if line.startswith("| mlp "))
     cells = [c.strip() for c in mlp.strip("|").split("|")]
     assert cells[1] == "2 of 2"
-    assert cells[2] == "1.35 [1.20, 1.50]"  # two seeds: the interval spans them
-    assert cells[3] == "32.0 [30.0, 34.0] (2 lapped)"
-    assert cells[4] == "2,500 [2,000, 3,000] (2 of 2)"  # first eval with a lap and no collision
-    assert cells[5] == "5.0 [4.0, 6.0]"
-    assert cells[6] == "2.50 [2.00, 3.00]"  # mean of the updates/s logged while updating
+    # two seeds: their values, no interval (a bootstrap of two values only restates them)
+    assert cells[2] == "1.50, 1.20 (n < 3: no interval)"
+    assert cells[3] == "30.0, 34.0 (n < 3: no interval) (2 lapped)"
+    assert cells[4] == "2,000, 3,000 (n < 3: no interval) (2 of 2)"  # a lap, no collision
+    assert cells[5] == "4.0, 6.0 (n < 3: no interval)"
+    assert cells[6] == "3.00, 2.00 (n < 3: no interval)"  # the updates/s logged while updating
     conv = next(line for line in text.splitlines() if line.startswith("| conv1d "))
     assert "0 of 2" in conv
     assert "| 2_conv_s0 | failed | None | ValueError: boom |" in text
@@ -73,6 +75,22 @@ def test_groups_means_intervals_and_the_runs_that_did_not_finish(sweep, tmp_path
         ("2_conv_s0", "failed", "conv1d"), ("3_conv_s1", "running", "conv1d"),
     ]  # fmt: skip
     assert paths["png"].stat().st_size > 10_000
+    assert paths["profile"].stat().st_size > 10_000
+
+
+def test_three_seeds_give_the_iqm_and_its_interval(tmp_path):
+    root = tmp_path / "sweep"
+    for seed, final in enumerate([0.4, 1.0, 1.6, 9.0]):  # IQM of 4: the mean of the middle 2
+        make_run(root / f"{seed}_s{seed}", "completed", "mlp", seed,
+                 {"eval/progress": [(1000, final / 2), (2000, final)]},
+                 {"mean_progress": final})  # fmt: skip
+    paths = write_report(find_runs([root]), "encoder", tmp_path / "out", Bootstrap(0.95, 2000, 0))
+    mlp = next(line for line in paths["markdown"].read_text().splitlines() if "| mlp " in line)
+    cell = [c.strip() for c in mlp.strip("|").split("|")][2]
+    iqm, interval = cell.split(" ", 1)
+    assert iqm == "1.30"  # (1.0 + 1.6) / 2: the outliers 0.4 and 9.0 trimmed
+    low, high = (float(v) for v in interval.strip("[]").split(", "))
+    assert 0.4 <= low <= 1.3 <= high <= 9.0
 
 
 def test_default_groups_are_the_runs_that_differ_only_in_seed(sweep, tmp_path):

@@ -1,44 +1,45 @@
-"""The bootstrap interval against the normal theory it approximates for a large sample."""
+"""The group aggregate: rliable's interquartile mean against a hand-computed one, its
+stratified bootstrap interval, and no interval from fewer than min_runs runs."""
 
 import numpy as np
 import pytest
 
-from f1exp.sweep.stats import bootstrap_band, bootstrap_ci
+from f1exp.sweep.stats import iqm, iqm_interval, run_fractions
 
 
-def test_interval_of_a_large_normal_sample_matches_mean_plus_minus_1_96_standard_errors():
-    x = np.random.default_rng(1).normal(3.0, 2.0, size=400)
-    mean, low, high = bootstrap_ci(x, 0.95, 20000, seed=0)
-    se = x.std(ddof=1) / np.sqrt(x.size)  # sigma / sqrt(n): 0.1
-    assert mean == pytest.approx(x.mean())
-    assert low == pytest.approx(x.mean() - 1.96 * se, abs=0.15 * se)
-    assert high == pytest.approx(x.mean() + 1.96 * se, abs=0.15 * se)
+def test_iqm_of_eight_values_is_the_mean_of_the_middle_four():
+    values = [9.0, 1.0, 100.0, 3.0, -50.0, 4.0, 2.0, 5.0]  # sorted: -50 1 | 2 3 4 5 | 9 100
+    assert iqm(values) == pytest.approx((2.0 + 3.0 + 4.0 + 5.0) / 4)
+    est = iqm_interval(values, 0.95, 2000, seed=0, min_runs=3)
+    assert est.iqm == pytest.approx(3.5) and est.n == 8
 
 
-def test_one_value_has_no_spread_and_none_values_are_left_out():
-    assert bootstrap_ci([2.5], 0.95, 100, seed=0) == (2.5, 2.5, 2.5)
-    assert bootstrap_ci([None, 4.0, None], 0.95, 100, seed=0) == (4.0, 4.0, 4.0)
-    assert bootstrap_ci([], 0.95, 100, seed=0) is None
+def test_fewer_than_min_runs_give_the_values_and_no_interval():
+    est = iqm_interval([1.5, None, 1.2], 0.95, 1000, seed=0, min_runs=3)
+    assert est.values == (1.5, 1.2) and est.low is None and est.high is None
+    assert iqm_interval([], 0.95, 1000, seed=0, min_runs=3) is None
+    three = iqm_interval([1.0, 2.0, 4.0], 0.95, 1000, seed=0, min_runs=3)
+    assert three.low is not None and three.low <= three.iqm <= three.high
 
 
-def test_two_values_bound_the_interval_and_the_seed_repeats_it():
-    a = bootstrap_ci([1.0, 3.0], 0.95, 1000, seed=7)
-    assert a == bootstrap_ci([1.0, 3.0], 0.95, 1000, seed=7)
-    # the resampled means of two values are 1, 2 or 3 (probabilities 1/4, 1/2, 1/4)
-    assert a == (2.0, 1.0, 3.0)
+def test_the_interval_of_a_large_sample_brackets_its_iqm_and_the_seed_repeats_it():
+    x = np.random.default_rng(1).normal(3.0, 2.0, size=200)
+    a = iqm_interval(x, 0.95, 2000, seed=7, min_runs=3)
+    assert a == iqm_interval(x, 0.95, 2000, seed=7, min_runs=3)
+    assert a.low < a.iqm < a.high
+    assert a.low == pytest.approx(3.0, abs=0.8) and a.high == pytest.approx(3.0, abs=0.8)
+    assert a.high - a.low < 1.2  # about 2 x 1.96 x 1.1 sigma / sqrt(n): 0.6
 
 
-def test_bad_settings_are_errors():
+def test_bad_settings_are_errors_naming_the_setting():
     with pytest.raises(ValueError, match="confidence"):
-        bootstrap_ci([1.0], 1.5, 100, seed=0)
+        iqm_interval([1.0], 1.5, 100, seed=0, min_runs=3)
     with pytest.raises(ValueError, match="resamples"):
-        bootstrap_ci([1.0], 0.9, 0, seed=0)
+        iqm_interval([1.0], 0.9, 0, seed=0, min_runs=3)
+    with pytest.raises(ValueError, match="min_runs"):
+        iqm_interval([1.0], 0.9, 100, seed=0, min_runs=1)
 
 
-def test_band_per_point_equals_the_interval_of_that_point():
-    curves = np.array([[0.0, 1.0], [2.0, 5.0], [4.0, 6.0]])
-    mean, low, high = bootstrap_band(curves, 0.9, 5000, seed=3)
-    assert mean.tolist() == [2.0, 4.0]
-    for k in range(2):
-        _, lo, hi = bootstrap_ci(curves[:, k], 0.9, 5000, seed=3)
-        assert low[k] == pytest.approx(lo) and high[k] == pytest.approx(hi)
+def test_a_performance_profile_counts_the_runs_above_each_threshold():
+    fractions = run_fractions([0.5, 1.0, 2.0, 3.0], np.array([0.0, 0.5, 1.5, 3.0]))
+    assert fractions.tolist() == [1.0, 0.75, 0.5, 0.0]
