@@ -14,6 +14,8 @@ from typing import Any
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
+from f1exp.config import SWEEP_STOP
+
 DEBUG = "F1EXP_DEBUG"
 # Counts that must be at least 1 (or 0) whatever the experiment; every other number is checked
 # by the object that uses it, with its key in the message.
@@ -56,9 +58,20 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
         run_dir = Path(hydra.runtime.output_dir)
         multirun = hydra.mode == RunMode.MULTIRUN
         run_record.start(run_dir, name, list(hydra.overrides.task), _choices(hydra), _job(hydra))
+        sweep_stop = os.environ.get(SWEEP_STOP) if multirun else None
+        if sweep_stop and Path(sweep_stop).exists():  # queued behind jobs that were stopped
+            run_record.finish(run_dir, "stopped", error="the sweep was stopped before it began")
+            return None
         try:
             check_config(cfg, hydra.overrides.task)
             outcome = job(cfg, run_dir)
+        except KeyboardInterrupt:
+            if not sweep_stop:
+                raise
+            # a joblib sweep's Ctrl-C before the trainer took the signal over: nothing to keep
+            run_record.finish(run_dir, "stopped", error="stopped by SIGINT before training")
+            print(f"{name}: job {hydra.job.num} stopped by SIGINT before training", file=sys.stderr)
+            return None
         except Exception as err:  # noqa: BLE001 - every failure becomes one line, or a traceback
             code = getattr(err, "exit_code", None)  # a run stopped on a signal: 128 + signal
             if code is not None:  # not a mistake: say what happened and how to go on
@@ -67,6 +80,8 @@ def entry_point(name: str, job: Callable[[DictConfig, Path], Any]) -> Callable[[
                 handover = getattr(err, "handover", None)
                 if handover is not None:  # the cluster's own handler (submitit: requeue)
                     handover()
+                if sweep_stop:  # a job that exits makes joblib kill its siblings mid-checkpoint:
+                    return None  # the launcher ends the sweep once every job has stopped
                 sys.exit(code)
             run_record.finish(run_dir, "failed", error=one_line(err))
             if os.environ.get(DEBUG):

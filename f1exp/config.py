@@ -28,6 +28,9 @@ def cores() -> int:
 # How many jobs of a sweep share this machine's cores, where the launcher knows it and the job's
 # config does not (hydra/launcher=submitit_local runs all of a sweep's jobs at once).
 PARALLEL_JOBS = "F1EXP_PARALLEL_JOBS"
+# The file that marks a joblib sweep as stopping (hydra_plugins/f1exp_launchers/joblib_stop.py):
+# set for its jobs, which then end as stopped instead of exiting, and do not start once it exists.
+SWEEP_STOP = "F1EXP_SWEEP_STOP"
 
 
 def presets(group: str) -> str:

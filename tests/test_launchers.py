@@ -66,6 +66,42 @@ def test_joblib_runs_jobs_side_by_side_sharing_the_cores(tmp_path):
 
 
 @pytest.mark.integration
+def test_ctrl_c_on_a_joblib_sweep_stops_every_job_cleanly(tmp_path):
+    # long runs, checkpointed early: both jobs are mid-run when the terminal's Ctrl-C comes
+    job = ["experiments=smoke", "trainer.torch_threads=1", "trainer.steps=100000",
+           "trainer.prefill_steps=100000", "trainer.eval_every=100000",
+           "trainer.checkpoint_every=100", "seed=0,1"]  # fmt: skip
+    cmd = [sys.executable, "-m", "f1exp.train", "-m", "hydra/launcher=joblib", *job,
+           f"hydra.sweep.dir={tmp_path}"]  # fmt: skip
+    sweep = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)  # fmt: skip
+    try:
+        deadline = time.time() + 600
+        while len(list(tmp_path.glob("*/checkpoint.pt"))) < 2:  # both jobs in their loop
+            assert sweep.poll() is None, sweep.stderr.read()[-3000:]
+            assert time.time() < deadline, "no checkpoints within 10 minutes"
+            time.sleep(0.5)
+        os.killpg(sweep.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole group
+        _, err = sweep.communicate(timeout=300)
+    finally:
+        if sweep.poll() is None:
+            os.killpg(sweep.pid, signal.SIGKILL)
+    assert sweep.returncode == 128 + signal.SIGINT, err[-3000:]
+    assert "Traceback" not in err and "leaked semaphore" not in err, err[-3000:]
+    runs = records(tmp_path)
+    assert len(runs) == 2
+    for name, record in runs.items():
+        assert record["status"] == "stopped", (name, record)
+        assert record["error"].startswith("stopped by SIGINT at env step ")
+        assert (tmp_path / name / "checkpoint.pt").is_file()
+    lines = [line for line in err.splitlines() if line.startswith("f1exp-train: stopped by")]
+    assert len(lines) == 2  # one line each
+    assert "sweep stopped by SIGINT: 2 of 2 jobs stopped with a checkpoint" in err
+    assert (tmp_path / "report.md").exists()
+    assert not list(tmp_path.glob("*,*"))  # job folders without commas
+
+
+@pytest.mark.integration
 @pytest.mark.parametrize("launcher", list(LAUNCHERS))
 def test_a_failing_job_leaves_the_others_and_the_report_marks_it(launcher, tmp_path):
     if launcher == "ray" and not HAS_RAY:
