@@ -4,6 +4,7 @@ The fast set keeps one smoke run and the checks that read it; every further run 
 the resume, other encoders, signals) is in the integration set (pytest -m integration)."""
 
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -61,8 +62,15 @@ def smoke_run(tmp_path_factory):
     run_dir = tmp_path_factory.mktemp("smoke")
     # 75 updates rather than the preset's 300: every part of the trainer runs, in a third of
     # the time (the checks need updates, not learning).
-    run(train_cmd(run_dir, "trainer.train_ratio=16"))
+    done = run(train_cmd(run_dir, "trainer.train_ratio=16"))
+    (run_dir / "console.txt").write_text(done.stderr)  # the progress bar's redraws among them
     return run_dir
+
+
+def test_the_progress_bar_moves_between_log_points_and_ends_at_the_last_step(smoke_run):
+    counts = [int(n) for n in re.findall(r"(\d+)/400 ", (smoke_run / "console.txt").read_text())]
+    assert counts[-1] == 400
+    assert any(n % 100 for n in counts), counts  # log_every=100: not only 100, 200, 300
 
 
 def test_smoke_writes_required_tensorboard_tags_and_checkpoint(smoke_run):
