@@ -28,7 +28,7 @@ def continuation(overrides: list[str], run_dir: Path) -> list[str]:
         return kept  # stopped before its first checkpoint: start again
     return [
         *kept,
-        f"resume='{run_dir}'",  # quoted: a sweep folder's name holds '=' and ','
+        f"resume='{run_dir}'",  # quoted: a sweep folder's name holds '='
         "hydra.output_subdir=.hydra/requeued_${now:%Y-%m-%d_%H-%M-%S}",
     ]
 
