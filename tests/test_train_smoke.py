@@ -288,8 +288,9 @@ def test_the_weights_export_keeps_the_agent_and_drops_the_run(smoke_run, tmp_pat
          str(smoke_run / "checkpoint.pt"), str(out)])  # fmt: skip
     full = torch.load(smoke_run / "checkpoint.pt", weights_only=True)
     slim = torch.load(out, weights_only=True)
-    assert set(slim) == {"format", "config", "counters", "agent"}
+    assert set(slim) == {"format", "config", "contract", "counters", "agent"}
     assert "optimizer" not in slim["agent"] and slim["config"] == full["config"]
+    assert slim["contract"] == full["contract"]  # what the weights read and act on ships too
     weights, saved = slim["agent"]["modules"], full["agent"]["modules"]
     assert weights.keys() == saved.keys()
     assert all(torch.equal(weights[k], saved[k]) for k in saved)
