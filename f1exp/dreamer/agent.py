@@ -195,20 +195,29 @@ class DreamerAgent:
         If an input, the loss or a gradient is not finite, nothing is updated (weights, optimiser
         moments, return statistics, slow critic) and train/nonfinite_skips counts it."""
         self.resolve_compute()  # before the timer of the first update starts
-        if self.compiled or not self._compile_due():
-            out = self._update(batch)
-        else:
+        if not self.compiled and not self._compile_due():
+            return self._with_compile_seconds(self._update(batch))
+        first = not self.compiled
+        if first:
             self._set_compiled(True)
-            try:
-                out = self._update(batch)
+        # A compile can fail at the first compiled update or at a later recompilation (a new
+        # shape, the backward compiled lazily): either way before the optimiser step, so the
+        # update is redone eagerly and the run goes on without the compiler.
+        from torch._inductor.exc import CppCompileError
+
+        try:
+            out = self._update(batch)
+            if first:
                 self.compile_seconds = out["train/step_seconds"]
-            except torch._dynamo.exc.TorchDynamoException as err:  # e.g. no C++ compiler
-                # (torch._dynamo is imported by _set_compiled)
-                first_line = str(err).strip().splitlines()[0] if str(err).strip() else repr(err)
-                log.warning("agent.compile: torch.compile failed, training eagerly: %s", first_line)
-                self._set_compiled(False)
-                self.compile_failed = True
-                out = self._update(batch)
+        except (torch._dynamo.exc.TorchDynamoException, CppCompileError) as err:
+            first_line = str(err).strip().splitlines()[0] if str(err).strip() else repr(err)
+            log.warning("agent.compile: torch.compile failed, training eagerly: %s", first_line)
+            self._set_compiled(False)
+            self.compile_failed = True
+            out = self._update(batch)
+        return self._with_compile_seconds(out)
+
+    def _with_compile_seconds(self, out: dict[str, float]) -> dict[str, float]:
         if self.compiled:
             out["train/compile_seconds"] = self.compile_seconds
         return out

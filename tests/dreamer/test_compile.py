@@ -62,6 +62,31 @@ def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog):
     assert "train/compile_seconds" not in out
 
 
+def test_a_compile_error_at_a_later_update_falls_back_to_eager(space, helpers, caplog):
+    """A recompilation that fails after the first compiled update (a new shape, a lazily
+    compiled backward: a C++ compile error from inductor) redoes that update eagerly."""
+    from torch._inductor.exc import CppCompileError
+
+    agent = make_agent(space, helpers, compile="false", imag_last=4)
+    batch = helpers.random_batch(space, B=3, T=8)
+    agent.train_step(batch)
+    agent._set_compiled(False)  # imports torch._dynamo; then pretend the compiler ran
+    agent.compiled, eager_update, calls = True, agent._update, []
+
+    def failing_once(b):
+        calls.append(1)
+        if len(calls) == 1:
+            raise CppCompileError(["g++"], "error: the compiler failed")
+        return eager_update(b)
+
+    agent._update = failing_once
+    with caplog.at_level("WARNING"):
+        out = agent.train_step(batch)
+    assert "torch.compile failed, training eagerly" in caplog.text
+    assert len(calls) == 2 and not agent.compiled and agent.compile_failed
+    assert out["train/updates"] == 2.0  # the failed attempt changed nothing
+
+
 @pytest.mark.integration
 def test_compiled_bfloat16_world_model_update_matches_the_eager_one(space, helpers):
     """agent.compute_world_model: the filter on weights cast once (torch.func.functional_call)
