@@ -19,27 +19,21 @@ import torch
 
 from f1exp.learners.protocol import Updates
 
+from .sb3_learner import SB3Learner
 from .sb3_model import (
-    build_model,
-    load_model_state,
-    model_state,
     numpy_rng_state,
-    param_count,
     set_numpy_rng_state,
     take_metrics,
 )
-from .sb3_policy import SB3Policy
 
 BUFFER_ARRAYS = ("actions", "rewards", "dones", "timeouts")
 
 
-class OffPolicyLearner:
+class OffPolicyLearner(SB3Learner):
     learns_off_policy = True
 
     def __init__(self, cfg, obs_space, act_space, device) -> None:
-        self.name = str(cfg.agent.name)
-        self.device = torch.device(device)
-        self.model = build_model(cfg, obs_space, act_space, self.device)
+        super().__init__(cfg, obs_space, act_space, device)
         self.rate = float(cfg.agent.updates_per_env_step)
         if self.rate < 0:
             raise ValueError(f"agent.updates_per_env_step must be >= 0, got {self.rate}")
@@ -88,35 +82,8 @@ class OffPolicyLearner:
         self.model.train(gradient_steps=steps, batch_size=int(self.model.batch_size))
         return Updates(steps, [take_metrics(self.model)])
 
-    def policy(self) -> SB3Policy:
-        return SB3Policy(self.model, self.device)
-
-    def start(self) -> dict[str, str]:
-        return {}
-
-    def summary(self) -> str:
-        return f"{self.name} (stable-baselines3) parameters: {param_count(self.model):,}"
-
     def hparams(self) -> dict:
-        m = self.model
-        return {
-            "learning_rate": float(m.learning_rate),
-            "batch_size": int(m.batch_size),
-            "gamma": float(m.gamma),
-            "updates_per_env_step": self.rate,
-        }
-
-    def record(self) -> dict:
-        return {}
-
-    def state_dict(self, with_optimizer: bool = True) -> dict:
-        return model_state(self.model, with_optimizer)
-
-    def load_state_dict(self, state: Mapping) -> None:
-        load_model_state(self.model, state)
-
-    def load_weights(self, state: Mapping) -> None:
-        load_model_state(self.model, state, weights_only=True)
+        return {**super().hparams(), "updates_per_env_step": self.rate}
 
     def run_state(self) -> dict:
         """SB3's replay (its filled part), the last step and the schedule."""

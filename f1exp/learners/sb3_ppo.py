@@ -21,16 +21,12 @@ import torch
 
 from f1exp.learners.protocol import Updates
 
+from .sb3_learner import SB3Learner
 from .sb3_model import (
-    build_model,
-    load_model_state,
-    model_state,
     numpy_rng_state,
-    param_count,
     set_numpy_rng_state,
     take_metrics,
 )
-from .sb3_policy import SB3Policy
 
 
 @dataclass
@@ -46,13 +42,11 @@ class Row:
     FIELDS = ("value", "log_prob", "reward", "terminal_next", "closed")
 
 
-class PPOLearner:
+class PPOLearner(SB3Learner):
     learns_off_policy = False
 
     def __init__(self, cfg, obs_space, act_space, device) -> None:
-        self.name = str(cfg.agent.name)
-        self.device = torch.device(device)
-        self.model = build_model(cfg, obs_space, act_space, self.device)
+        super().__init__(cfg, obs_space, act_space, device)
         self.obs_space, self.act_space = obs_space, act_space
         self.num_envs = int(cfg.trainer.num_envs)
         self.rollout = int(self.model.n_steps) * self.num_envs  # complete rows per update
@@ -136,36 +130,9 @@ class PPOLearner:
         buffer.compute_returns_and_advantage(torch.zeros(1), np.ones(1))
         return buffer
 
-    def policy(self) -> SB3Policy:
-        return SB3Policy(self.model, self.device)
-
-    def start(self) -> dict[str, str]:
-        return {}
-
-    def summary(self) -> str:
-        return f"{self.name} (stable-baselines3) parameters: {param_count(self.model):,}"
-
     def hparams(self) -> dict:
         m = self.model
-        return {
-            "learning_rate": float(m.learning_rate),
-            "batch_size": int(m.batch_size),
-            "gamma": float(m.gamma),
-            "n_steps": int(m.n_steps),
-            "n_epochs": int(m.n_epochs),
-        }
-
-    def record(self) -> dict:
-        return {}
-
-    def state_dict(self, with_optimizer: bool = True) -> dict:
-        return model_state(self.model, with_optimizer)
-
-    def load_state_dict(self, state: Mapping) -> None:
-        load_model_state(self.model, state)
-
-    def load_weights(self, state: Mapping) -> None:
-        load_model_state(self.model, state, weights_only=True)
+        return {**super().hparams(), "n_steps": int(m.n_steps), "n_epochs": int(m.n_epochs)}
 
     def run_state(self) -> dict:
         """The rollout collected so far, per env, as tensors (a reward of NaN: not arrived)."""
