@@ -59,9 +59,9 @@ def dreamer_checkpoint(folder: Path, overrides: list[str]) -> Path:
     import torch
     from omegaconf import OmegaConf
 
+    from f1exp.checkpoint import save_checkpoint
     from f1exp.config import compose
     from f1exp.dreamer import build_agent
-    from f1exp.dreamer.checkpoint import save_checkpoint
     from f1exp.sensors.observation import ObservationContract
 
     cfg = compose(["agent=dreamer", *overrides])

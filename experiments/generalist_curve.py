@@ -4,7 +4,7 @@
         [--sim single_track] [overrides ...]
 
 Each SNAPSHOT is a checkpoint of one run at some env step (checkpoint.pt copies, or their
-`python -m f1exp.dreamer.checkpoint --weights-only` exports). For each, f1exp-leaderboard runs
+`python -m f1exp.checkpoint --weights-only` exports). For each, f1exp-leaderboard runs
 the agent on leaderboard.circuits (all 23 by default; its preset: nominal car, standing start,
 the 8 m/s envelope) with the observation scaling the agent was trained with; DIR/step_N/ keeps
 its table, and DIR/curve.csv and DIR/curve.png the totals against env steps and training
@@ -27,7 +27,7 @@ COLUMNS = ["step", "training_minutes", "clean_circuits", "circuits", "median_rat
 
 def snapshot_facts(path: Path) -> tuple[int, float, float]:
     """(env step, training minutes, env.speed_scale) of a checkpoint."""
-    from f1exp.dreamer.checkpoint import load_checkpoint
+    from f1exp.checkpoint import load_checkpoint
 
     payload = load_checkpoint(path)
     counters = payload["counters"]

@@ -157,7 +157,7 @@ class Replay:
 
     def state_dict(self) -> dict:
         filled = slice(None) if self.count == self.size else slice(0, self.count)
-        # Tensors, not numpy arrays: checkpoints are read weights-only (f1exp.dreamer.checkpoint)
+        # Tensors, not numpy arrays: checkpoints are read weights-only (f1exp.checkpoint)
         return {
             "data": {k: torch.from_numpy(v[:, filled].copy()) for k, v in self.data.items()},
             "pos": self.pos,

@@ -7,7 +7,7 @@ import sys
 import pytest
 import torch
 
-from f1exp.dreamer.checkpoint import FORMAT, CheckpointError, load_checkpoint, save_checkpoint
+from f1exp.checkpoint import FORMAT, CheckpointError, load_checkpoint, save_checkpoint
 
 
 class Payload:

@@ -4,8 +4,8 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
+from f1exp.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from f1exp.dreamer import build_agent
-from f1exp.dreamer.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 
 def old_style(cfg, encoder_name: str, decoder: dict | None) -> dict:

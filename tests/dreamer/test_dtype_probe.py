@@ -7,8 +7,8 @@ import torch
 from omegaconf import OmegaConf
 
 from f1exp import machine
+from f1exp.checkpoint import load_checkpoint, save_checkpoint
 from f1exp.dreamer import build_agent, dtype_probe
-from f1exp.dreamer.checkpoint import load_checkpoint, save_checkpoint
 from f1exp.dreamer.compute import BFLOAT16, BFLOAT16_WM, FLOAT32
 
 AMX = machine.CpuFeatures("Test CPU with AMX", amx=True, avx512_bf16=True, avx512f=True, avx2=True)

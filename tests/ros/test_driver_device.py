@@ -6,9 +6,9 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
+from f1exp.checkpoint import save_checkpoint
 from f1exp.config import compose
 from f1exp.dreamer import build_agent
-from f1exp.dreamer.checkpoint import save_checkpoint
 from f1exp.ros.drive import build_driver
 from f1exp.sensors.observation import ObservationContract
 
