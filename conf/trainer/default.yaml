@@ -1,5 +1,9 @@
 # The shared trainer (f1exp/training/trainer.py). Counts are env steps unless they say updates.
 steps: 100000
+# A wall-clock budget beside `steps`: the run ends (final evaluation, checkpoint) at whichever
+# comes first; minutes of training over every session of a resumed run. null: steps only.
+# Comparisons at equal training time (sweeps/learners.yaml) set it.
+minutes: null
 num_envs: 4
 start_mode: random       # env.start.mode of the training envs (evaluation starts as eval.start says)
 workers: none            # none: envs in this process; process: one worker process per env

@@ -87,6 +87,9 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     from f1exp.training.stop import RunStopped, StopOnSignal
 
     t = cfg.trainer
+    budget = None if t.minutes is None else 60.0 * float(t.minutes)
+    if budget is not None and budget <= 0:
+        raise ValueError(f"trainer.minutes must be > 0 (or null: steps only), got {t.minutes}")
     # numpy randomness is drawn from explicit Generators (envs, replay, prefill), seeded there.
     random.seed(int(cfg.seed))
     torch.manual_seed(int(cfg.seed))
@@ -146,6 +149,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     def evaluate(step: int) -> dict:
         nonlocal best
         summary = evaluator(step, logger)
+        # the curves against wall-clock (comparisons at equal training time, f1exp-report)
+        logger.scalar("eval/minutes", training_seconds() / 60, step)
         if better(summary, best):
             best = summary
             counters.seconds = training_seconds()  # best.pt's own time, not the last checkpoint's
@@ -159,10 +164,13 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     def training_seconds() -> float:  # over every session of the run
         return seconds_before + time.time() - started
 
+    def out_of_time() -> bool:  # trainer.minutes: a wall-clock budget beside trainer.steps
+        return budget is not None and training_seconds() >= budget
+
     # finish the step, checkpoint, stop
     with StopOnSignal(list(t.stop_signals), float(t.second_ctrl_c_after)) as stop:
         try:
-            while counters.step < int(t.steps) and not stop:
+            while counters.step < int(t.steps) and not stop and not out_of_time():
                 explore = counters.step >= prefill_steps
                 collector.send(use_agent=explore)  # worker envs step during the updates below
                 counters.step += int(t.num_envs)
@@ -211,16 +219,21 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         finally:
             logger.close()
             envs.close()
+    ended_by = "steps" if counters.step >= int(t.steps) else "minutes"
     log.info(
-        "done: %d env steps, %d updates, %d episodes -> %s",
+        "done (%s budget): %d env steps, %d updates, %d episodes, %.1f training minutes -> %s",
+        ended_by,
         counters.step,
         counters.updates,
         counters.episodes,
+        counters.seconds / 60,
         run_dir,
     )
     return {
         "step": counters.step,
         "updates": counters.updates,
+        "minutes": round(counters.seconds / 60, 2),
+        "ended_by": ended_by,  # which budget ran out: trainer.steps or trainer.minutes
         "first_lap_step": first_lap_step,
         **final,
         **learner.record(),  # run.json: e.g. DreamerV3's compute dtype, what auto chose
@@ -247,6 +260,7 @@ def train_objective(cfg: DictConfig, run_dir: Path) -> Outcome:
 # own config.
 RESUME_OVERRIDES = (
     "trainer.steps",
+    "trainer.minutes",
     "trainer.torch_threads",
     "trainer.second_ctrl_c_after",
     "device",

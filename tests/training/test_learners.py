@@ -209,11 +209,40 @@ def test_f1exp_eval_drives_a_trained_sac(tmp_path):
     assert results["summary"]["mean_progress"] == pytest.approx(best["mean_progress"], rel=1e-5)
 
 
-def test_the_learners_sweep_compares_every_learner_at_equal_env_steps():
+def test_the_learners_sweep_gives_every_learner_the_same_budget():
     from omegaconf import OmegaConf
 
     sweep = OmegaConf.load(Path(__file__).resolve().parents[2] / "sweeps" / "learners.yaml")
     params = sweep.hydra.sweeper.params
     assert params.agent.split(",") == ["dreamer", "sac", "ppo"] and params.seed == "0,1,2"
     for agent in params.agent.split(","):  # one budget for every learner
-        assert compose(["sweeps=learners", f"agent={agent}"]).trainer.steps == sweep.trainer.steps
+        trainer = compose(["sweeps=learners", f"agent={agent}"]).trainer
+        assert (trainer.minutes, trainer.steps) == (sweep.trainer.minutes, sweep.trainer.steps)
+
+
+def test_a_wall_clock_budget_ends_the_run_before_its_steps(tmp_path, monkeypatch):
+    """trainer.minutes: the run stops at the first step past the budget, then evaluates and
+    checkpoints as at the end of its steps, and says which budget ended it. The trainer's
+    clock here advances 1 s each time it is read, so a 10 s budget lasts a few steps."""
+    import f1exp.training.trainer as trainer
+
+    class Clock:
+        now = 0.0
+
+        def time(self):
+            self.now += 1.0
+            return self.now
+
+    monkeypatch.setattr(trainer, "time", Clock())
+    result = train(smoke("sac", *SHORT, f"trainer.minutes={10 / 60}"), tmp_path)
+    n = int(smoke("sac").trainer.num_envs)
+    assert n <= result["step"] <= 10 * n and result["ended_by"] == "minutes"
+    assert load_checkpoint(tmp_path / "checkpoint.pt")["counters"]["step"] == result["step"]
+    monkeypatch.undo()
+    done = train(smoke("sac", *SHORT, "trainer.minutes=600"), tmp_path / "steps")
+    assert done["step"] == 200 and done["ended_by"] == "steps" and done["minutes"] < 600
+
+
+def test_a_wall_clock_budget_must_be_positive(tmp_path):
+    with pytest.raises(ValueError, match="trainer.minutes must be > 0"):
+        train(smoke("sac", *SHORT, "trainer.minutes=0"), tmp_path)
