@@ -139,10 +139,15 @@ def problems(rows: list[dict]) -> str:
 def write_report(runs: list[Run], key: str | None, out: Path, ci: Bootstrap) -> dict:
     """report.md, runs.csv and curves.png in `out`; returns their paths."""
     from f1exp.sweep.curves import plot_groups
+    from f1exp.sweep.matched import matched_tables, points
     from f1exp.sweep.profile import plot_profiles
 
     out.mkdir(parents=True, exist_ok=True)
     rows = rows_of(runs, key)
+    curves = defaultdict(list)  # the completed runs' evaluations, by group
+    for run, row in zip(runs, rows, strict=True):
+        if row["status"] in ("completed", "unknown"):
+            curves[row["group"]].append(points(run.scalars()))
     grouped_by = key or "the overrides that vary (runs differing only in seed together)"
     text = [
         f"# Sweep report: {len(rows)} run(s), grouped by {grouped_by}",
@@ -156,6 +161,14 @@ def write_report(runs: list[Run], key: str | None, out: Path, ci: Bootstrap) -> 
         "group's runs whose final evaluation progress exceeds each value.",
         "",
         group_table(rows, ci),
+        "",
+        "## At an equal budget",
+        "",
+        "Each completed run's evaluation at the largest env step, and at the largest training "
+        "minute, that every completed run's evaluations reached (its last evaluation at or "
+        "before it); clean: a lap and no collision.",
+        "",
+        matched_tables(curves, ci),
         "",
         "## Failed and unfinished runs",
         "",

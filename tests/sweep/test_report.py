@@ -138,3 +138,40 @@ def test_the_command_prints_the_table_and_names_a_bad_folder(sweep, tmp_path):
     broken = subprocess.run([sys.executable, "-m", "f1exp.report", str(empty)],
                             capture_output=True, text=True, timeout=120)  # fmt: skip
     assert broken.returncode == 2 and "run.json: not a run record" in broken.stderr
+
+
+def test_groups_are_compared_at_equal_env_steps_and_at_equal_minutes(tmp_path):
+    """A learner slow per env step (2 evaluations in 10 minutes) against a fast one (10 in 10):
+    at the 2,000 steps both reached, and at the 10 minutes both reached, each run's last
+    evaluation by then is the one compared."""
+    root = tmp_path / "sweep"
+    for seed in range(3):
+        make_run(root / f"slow_s{seed}", "completed", "slow", seed, {
+            "eval/progress": [(1000, 0.5), (2000, 1.2 + seed / 10)],
+            "eval/collision_rate": [(1000, 1.0), (2000, 0.0)],
+            "eval/lap_time": [(2000, 30.0 + seed)],
+            "eval/minutes": [(1000, 5.0), (2000, 10.0)],
+        })  # fmt: skip
+        make_run(root / f"fast_s{seed}", "completed", "fast", seed, {
+            "eval/progress": [(1000 * k, 0.2 * k + seed / 10) for k in range(1, 11)],
+            "eval/collision_rate": [(1000 * k, 1.0 if k < 6 else 0.0) for k in range(1, 11)],
+            "eval/lap_time": [(1000 * k, 40.0 - k) for k in range(6, 11)],
+            "eval/minutes": [(1000 * k, 1.0 * k) for k in range(1, 11)],
+        })  # fmt: skip
+    paths = write_report(find_runs([root]), "encoder", tmp_path / "out", Bootstrap(0.95, 500, 0))
+    text = paths["markdown"].read_text()
+    steps_part = text.split("### At equal env steps: 2,000")[1].split("###")[0]
+    minutes_part = text.split("### At equal training minutes: 10.0")[1].split("##")[0]
+
+    def cells(part, group):
+        line = next(x for x in part.splitlines() if x.startswith(f"| {group} "))
+        return [c.strip() for c in line.strip("|").split("|")]
+
+    fast, slow = cells(steps_part, "fast"), cells(steps_part, "slow")
+    assert fast[1].startswith("2,000 [") and fast[2].startswith("0.50 [")  # 0.4, 0.5, 0.6
+    assert (fast[3], fast[4]) == ("no lap", "0 of 3")
+    assert slow[2].startswith("1.30 [") and slow[3].startswith("31.0 [") and slow[4] == "3 of 3"
+    fast = cells(minutes_part, "fast")
+    assert fast[1].startswith("10,000 [") and fast[2].startswith("2.10 [")  # 2.0, 2.1, 2.2
+    assert fast[3].startswith("30.0 [") and fast[4] == "3 of 3"
+    assert cells(minutes_part, "slow")[1].startswith("2,000 [")
