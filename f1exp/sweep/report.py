@@ -21,7 +21,7 @@ from f1exp.sweep.stats import Estimate, iqm_interval
 COLUMNS = (
     "run", "status", "group", "seed", "env_steps", "objective", "final_progress",
     "final_lap_time", "collision_rate", "first_lap_step", "first_lap_minutes", "updates_per_s",
-    "error",
+    "env_steps_per_s", "error",
 )  # fmt: skip
 
 
@@ -72,8 +72,16 @@ def run_row(run: Run, group: str) -> dict:
         "first_lap_step": first_clean_lap(scalars),
         "first_lap_minutes": float(first_minutes[1][0]) if first_minutes is not None else None,
         "updates_per_s": float(active.mean()) if active.size else None,
+        "env_steps_per_s": _steps_per_second(details),
         "error": run.error,
     }
+
+
+def _steps_per_second(details: dict) -> float | None:
+    """Env steps per second of training wall-clock, evaluations included (run.json)."""
+    if not details.get("minutes") or details.get("step") is None:
+        return None
+    return float(details["step"]) / (60.0 * float(details["minutes"]))
 
 
 def sweep_groups(runs: list[Run]) -> dict[Path, str]:
@@ -101,8 +109,8 @@ def group_table(rows: list[dict], ci: Bootstrap) -> str:
     lines = [
         f"| group | runs done | final eval progress, IQM [{pct} CI] | final eval lap time, s "
         f"| env steps to first clean lap | training minutes to first clean lap | updates/s "
-        f"| objective |",
-        "|---|---|---|---|---|---|---|---|",
+        f"| env steps/s | objective |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for name, group in sorted(by_group.items()):
         done = [r for r in group if r["status"] in ("completed", "unknown")]
@@ -117,6 +125,7 @@ def group_table(rows: list[dict], ci: Bootstrap) -> str:
             f"({len(lapped)} of {len(done)})",
             ci.text([r["first_lap_minutes"] for r in lapped], "{:.1f}"),
             ci.text([r["updates_per_s"] for r in done], "{:.2f}"),
+            ci.text([r["env_steps_per_s"] for r in done], "{:.1f}"),
             ci.text([r["objective"] for r in done], "{:.3f}"),
         ]
         lines.append("| " + " | ".join(cells) + " |")

@@ -151,7 +151,7 @@ def test_groups_are_compared_at_equal_env_steps_and_at_equal_minutes(tmp_path):
             "eval/collision_rate": [(1000, 1.0), (2000, 0.0)],
             "eval/lap_time": [(2000, 30.0 + seed)],
             "eval/minutes": [(1000, 5.0), (2000, 10.0)],
-        })  # fmt: skip
+        }, {"mean_progress": 1.2 + seed / 10, "step": 2000, "minutes": 10.0 + seed})  # fmt: skip
         make_run(root / f"fast_s{seed}", "completed", "fast", seed, {
             "eval/progress": [(1000 * k, 0.2 * k + seed / 10) for k in range(1, 11)],
             "eval/collision_rate": [(1000 * k, 1.0 if k < 6 else 0.0) for k in range(1, 11)],
@@ -167,6 +167,9 @@ def test_groups_are_compared_at_equal_env_steps_and_at_equal_minutes(tmp_path):
         line = next(x for x in part.splitlines() if x.startswith(f"| {group} "))
         return [c.strip() for c in line.strip("|").split("|")]
 
+    slow = next(x for x in text.splitlines() if x.startswith("| slow "))
+    # env steps per second of training: 2,000 in 10, 11 and 12 minutes
+    assert slow.strip("|").split("|")[7].strip().startswith(f"{2000 / 660:.1f} [")
     fast, slow = cells(steps_part, "fast"), cells(steps_part, "slow")
     assert fast[1].startswith("2,000 [") and fast[2].startswith("0.50 [")  # 0.4, 0.5, 0.6
     assert (fast[3], fast[4]) == ("no lap", "0 of 3")
