@@ -1,6 +1,7 @@
-"""Learning curves of a sweep's groups against env steps, one panel per tag: each run's own
-curve thin, the group's median thick with the band between its runs' lowest and highest value
-(min-max: with a handful of seeds a quantile band would only restate them)."""
+"""Learning curves of a sweep's groups against env steps, one panel per tag, and the evaluation
+against training minutes where the runs logged them (eval/minutes): each run's own curve thin,
+the group's median thick with the band between its runs' lowest and highest value (min-max:
+with a handful of seeds a quantile band would only restate them)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,10 @@ import numpy as np
 TAGS = ("eval/progress", "episode/progress", "eval/lap_time", "episode/return")
 POINTS = 200  # of the common step grid the runs' curves are interpolated onto
 CAPTION = "thin: each run; thick: the group's median; band: the runs' min-max"
+# runs whose last steps differ more than this factor (learners of unlike cost per step, run for
+# equal minutes) share a log step axis, so the shortest is not a sliver at the left
+LOG_SPAN = 4.0
+MINUTES = "eval/progress against training minutes"  # the panel read from eval/minutes
 
 
 def group_curves(
@@ -40,8 +45,8 @@ def plot_groups(runs, groups: dict[Path, str], out: Path, tags=TAGS) -> bool:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    data = [(groups[r.path], r.scalars()) for r in runs]
-    present = [t for t in tags if any(t in s for _, s in data)]
+    data = [(groups[r.path], _with_minutes(r.scalars())) for r in runs]
+    present = [t for t in (*tags, MINUTES) if any(t in s for _, s in data)]
     if not present:
         return False
     fig, axes = plt.subplots(1, len(present), figsize=(5 * len(present), 4.3), squeeze=False)
@@ -63,7 +68,13 @@ def plot_groups(runs, groups: dict[Path, str], out: Path, tags=TAGS) -> bool:
             if len(curves) > 1:
                 ax.fill_between(grid, low, high, color=colour, alpha=0.2)
         ax.set_title(tag)
-        ax.set_xlabel("env steps")
+        ends = [s[tag][0][-1] for _, s in data if tag in s and len(s[tag][0])]
+        if tag == MINUTES:
+            ax.set_xlabel("training minutes")
+        else:
+            ax.set_xlabel("env steps")
+            if ends and min(ends) > 0 and max(ends) / min(ends) > LOG_SPAN:
+                ax.set_xscale("log")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle(CAPTION, fontsize=9)
@@ -71,3 +82,16 @@ def plot_groups(runs, groups: dict[Path, str], out: Path, tags=TAGS) -> bool:
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return True
+
+
+def _with_minutes(scalars: dict) -> dict:
+    """The scalars, and eval/progress keyed by the training minute of each evaluation."""
+    if "eval/minutes" not in scalars or "eval/progress" not in scalars:
+        return scalars
+    minutes = dict(zip(*scalars["eval/minutes"][:2], strict=True))
+    steps, progress, _ = scalars["eval/progress"]
+    pairs = sorted((minutes[s], v) for s, v in zip(steps, progress, strict=True) if s in minutes)
+    if not pairs:
+        return scalars
+    x, y = (np.array(c) for c in zip(*pairs, strict=True))
+    return {**scalars, MINUTES: (x, y)}

@@ -4,7 +4,7 @@ min-max band, from known series."""
 import numpy as np
 import pytest
 
-from f1exp.sweep.curves import group_curves
+from f1exp.sweep.curves import MINUTES, _with_minutes, group_curves
 
 
 def test_median_and_min_max_band_of_three_known_runs():
@@ -34,3 +34,14 @@ def test_runs_with_one_shared_point_give_one_grid_point():
     )
     assert grid.tolist() == [400.0]
     assert median[0] == pytest.approx(0.2) and (low[0], high[0]) == (0.1, 0.3)
+
+
+def test_evaluations_are_placed_at_their_training_minute():
+    steps = np.array([1000.0, 2000.0, 3000.0])
+    scalars = {
+        "eval/progress": (steps, np.array([0.1, 0.5, 1.2]), steps),
+        "eval/minutes": (steps[:2], np.array([3.0, 7.5]), steps[:2]),  # the last not yet logged
+    }
+    minutes, progress = _with_minutes(scalars)[MINUTES]
+    assert minutes.tolist() == [3.0, 7.5] and progress.tolist() == [0.1, 0.5]
+    assert MINUTES not in _with_minutes({"eval/progress": scalars["eval/progress"]})
