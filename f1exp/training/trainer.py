@@ -193,6 +193,9 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                 if log_due(step):
                     logger.write_means(step)
                     logger.rates(step, counters.updates)
+                    if budget is not None:  # the bar's total is the steps: show the clock too
+                        clock = f"{training_seconds() / 60:.1f}/{t.minutes:g}"
+                        logger.progress(step, minutes=clock)
                 if eval_due(step):
                     final = evaluate(step)
                     if first_lap_step is None and final["total_laps"] > 0:
