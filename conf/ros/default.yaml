@@ -2,16 +2,30 @@
 transport: auto          # rclpy | dds (cyclonedds, no ROS needed) | auto: rclpy where it imports, else dds
 domain_id: null          # null: ROS_DOMAIN_ID from the environment (0 when unset), as ROS 2 does
 use_sim_time: false      # true: header stamps from /clock (0 until it comes), as ROS 2's parameter
-topics:
+# Whose topics and frames f1exp-drive uses: ego (topics, frames below) | opp (the second car
+# of f1tenth_gym_ros and of `f1exp-sim-bridge ros.bridge.cars=2`: ros.opp's in their place)
+car: ego
+topics:                        # the ego car's, and the shared ones
   scan: /scan                  # sensor_msgs/LaserScan, sim/car -> driver
   odom: /ego_racecar/odom      # nav_msgs/Odometry, sim/car -> driver
   drive: /drive                # ackermann_msgs/AckermannDriveStamped, driver -> sim/car
+  opp_odom: /ego_racecar/opp_odom  # nav_msgs/Odometry of the other car (two cars), sim -> nodes
   initialpose: /initialpose    # geometry_msgs/PoseWithCovarianceStamped: reset (rviz "2D Pose Estimate")
   reset: /f1exp/reset          # std_msgs/Empty: forget the policy's recurrent state
 frames:
   map: map
   base_link: ego_racecar/base_link
   laser: ego_racecar/laser
+# The opponent car (f1tenth_gym_ros sim.yaml, num_agent: 2): what differs from the ego's.
+opp:
+  topics:
+    scan: /opp_scan
+    odom: /opp_racecar/odom
+    drive: /opp_drive
+    opp_odom: /opp_racecar/opp_odom
+  frames:
+    base_link: opp_racecar/base_link
+    laser: opp_racecar/laser
 qos:
   # Publishers are reliable: compatible with both reliable and best-effort subscribers.
   publish: {reliability: reliable, depth: 10, durability: volatile}
@@ -43,3 +57,7 @@ bridge:
   duration: null           # s of sim time to serve, then exit (null: until Ctrl-C)
   report_every: 5.0        # s of sim time between progress log lines
   clock: false             # publish /clock (rosgraph_msgs/Clock) with the scans' stamps, for use_sim_time nodes
+  # 1: the ego car alone; 2: the opponent too, on ros.opp's topics (f1tenth_gym_ros's
+  # num_agent). Two cars start on the race's grid (race.grid, the ego on pole), each one's scan
+  # sees the other's body, and /initialpose moves the ego, stopping the opponent where it is.
+  cars: 1

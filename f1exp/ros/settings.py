@@ -10,6 +10,9 @@ from omegaconf import DictConfig
 RELIABILITY = ("reliable", "best_effort")
 DURABILITY = ("volatile", "transient_local")
 TRANSPORTS = ("auto", "rclpy", "dds")
+# f1tenth_gym_ros's two cars (ego_racecar, opp_racecar): the ego's topics and frames are
+# ros.topics and ros.frames, another car's are ros.<car> over them.
+CARS = ("ego", "opp")
 # ROS 2 (REP 2005 / DDS port mapping) accepts domain ids 0..232 on Linux.
 MAX_DOMAIN_ID = 232
 
@@ -36,6 +39,7 @@ class Topics:
     scan: str
     odom: str
     drive: str
+    opp_odom: str  # the other car's odometry, as f1tenth_gym_ros publishes it for two cars
     initialpose: str
     reset: str
 
@@ -49,6 +53,7 @@ class Frames:
 
 @dataclass(frozen=True)
 class RosSettings:
+    car: str  # whose topics and frames these are (CARS)
     transport: str
     domain_id: int
     use_sim_time: bool  # stamps from /clock, as ROS 2's parameter of that name
@@ -81,7 +86,15 @@ def _qos(cfg: DictConfig, name: str) -> QosProfile:
     return QosProfile(str(c.reliability), int(c.depth), str(c.durability))
 
 
-def ros_settings(ros_cfg: DictConfig) -> RosSettings:
+def ros_settings(ros_cfg: DictConfig, car: str | None = None) -> RosSettings:
+    """The settings of `car`'s node (default: ros.car's): its topics and frames, the rest shared."""
+    car = str(ros_cfg.car) if car is None else car
+    if car not in CARS:
+        raise ValueError(f"ros.car must be one of {CARS}, got {car!r}")
+    topics, frames = dict(ros_cfg.topics), dict(ros_cfg.frames)
+    if car != CARS[0]:
+        topics.update(ros_cfg[car].topics)
+        frames.update(ros_cfg[car].frames)
     transport = str(ros_cfg.transport)
     if transport not in TRANSPORTS:
         raise ValueError(f"ros.transport must be one of {TRANSPORTS}, got {transport!r}")
@@ -90,11 +103,12 @@ def ros_settings(ros_cfg: DictConfig) -> RosSettings:
     if not isinstance(sim_time, bool):
         raise ValueError(f"ros.use_sim_time must be true or false, got {sim_time!r}")
     return RosSettings(
+        car=car,
         transport=transport,
         domain_id=ros_domain_id(None if domain is None else int(domain)),
         use_sim_time=sim_time,
-        topics=Topics(**{k: str(v) for k, v in ros_cfg.topics.items()}),
-        frames=Frames(**{k: str(v) for k, v in ros_cfg.frames.items()}),
+        topics=Topics(**{k: str(v) for k, v in topics.items()}),
+        frames=Frames(**{k: str(v) for k, v in frames.items()}),
         publish=_qos(ros_cfg, "publish"),
         stream=_qos(ros_cfg, "stream"),
         event=_qos(ros_cfg, "event"),

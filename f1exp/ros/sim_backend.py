@@ -26,7 +26,7 @@ from omegaconf import DictConfig
 
 from f1exp.ros.convert import quaternion_msg, seconds, time_msg, yaw_of
 from f1exp.ros.scan_matching import ScanMatcher
-from f1exp.ros.settings import ros_settings
+from f1exp.ros.settings import CARS, ros_settings
 from f1exp.ros.transport import make_transport
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState, SimBackend
@@ -61,6 +61,11 @@ class RosBackend(SimBackend):
         self.lidar = lidar
         self.matcher = ScanMatcher(lidar.angles(), "resample", angle_tolerance)
         settings = ros_settings(ros)
+        if settings.car != CARS[0]:
+            # f1tenth_gym_ros resets the opponent through another message type (/goal_pose).
+            raise ValueError(
+                f"sim=ros drives the ego car, reset through /initialpose: use ros.car={CARS[0]}"
+            )
         self.topics, self.frames = settings.topics, settings.frames
         self.transport = make_transport(
             settings.transport, node_name, settings.domain_id, settings.use_sim_time

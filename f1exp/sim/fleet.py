@@ -92,6 +92,37 @@ class CarView(SimBackend):
         self.fleet.set_vehicle(self.index, vehicle)
 
 
+class SoloFleet(Fleet):
+    """One SimBackend as a fleet of one: a program serving one car or several (the ROS bridge)
+    drives its one car through the backend itself, exactly as make_env's RaceEnv does."""
+
+    def __init__(self, backend: SimBackend) -> None:
+        self.backend, self.count, self.control_dt = backend, 1, backend.control_dt
+
+    def reset(self, poses: Sequence, speeds: Sequence[float] | None = None) -> list[CarState]:
+        (pose,) = poses
+        return [self.backend.reset(np.asarray(pose), 0.0 if speeds is None else speeds[0])]
+
+    def step(self, commands: Sequence[tuple[float, float]]) -> list[CarState]:
+        ((steer, speed),) = commands
+        return [self.backend.step(steer, speed)]
+
+    def scan(self, car: int) -> np.ndarray:
+        return self.backend.scan()
+
+    def state(self, car: int) -> CarState:
+        return self.backend.state
+
+    def contacts(self, car: int) -> list[Contact]:
+        return [Contact("wall")] if self.backend.collision else []
+
+    def set_vehicle(self, car: int, vehicle) -> None:
+        self.backend.set_vehicle(vehicle)
+
+    def close(self) -> None:
+        self.backend.close()
+
+
 # The fleet of each backend that has one, by the backend's `_target_` in conf/sim/.
 SINGLE_TRACK = "f1exp.sim.single_track.SingleTrackBackend"
 MUJOCO = "f1exp.sim.mujoco_backend.MujocoBackend"

@@ -6,6 +6,7 @@ import os
 import random
 from pathlib import Path
 
+import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
@@ -213,3 +214,49 @@ def peer(pair, dds_env, settings):
     p = Peer(pair[1], settings)
     yield p
     p.close()
+
+
+# m: the walls must stand this much beyond the other car's body centre for it to be in sight,
+# and a reading may be this far off (LiDAR noise, beam spacing)
+SIGHT_MARGIN = 0.1
+
+
+def walls_only(cfg):
+    """pose -> the exact scan an f1exp LiDAR takes there on the empty track (one car alone)."""
+    from hydra.utils import instantiate
+
+    from f1exp.envs.factory import build_lidar, build_track
+
+    lidar, track = build_lidar(cfg.env), build_track(cfg.track)
+    backend = instantiate(cfg.sim)(track=track, vehicle=instantiate(cfg.vehicle), lidar=lidar)
+
+    def scan(pose):
+        backend.reset(np.asarray(pose, dtype=np.float64))
+        return backend.scan()
+
+    return scan
+
+
+def sees_other_car(ranges, walls, lidar, footprint, own, other) -> bool:
+    """Whether the other car's body (base_link pose `other`) is in sight of the LiDAR of the car
+    at `own`, and if so assert `ranges` shows it: the beam toward its body's centre reads its
+    distance (within half the body's diagonal before the centre), not the walls'."""
+    import math
+
+    x, y, yaw = own
+    laser = np.array([x, y]) + lidar.offset * np.array([math.cos(yaw), math.sin(yaw)])
+    ox, oy, oyaw = other
+    centre = np.array([ox, oy]) + footprint.center_offset * np.array(
+        [math.cos(oyaw), math.sin(oyaw)]
+    )
+    dx, dy = centre - laser
+    bearing = (math.atan2(dy, dx) - yaw + math.pi) % (2 * math.pi) - math.pi
+    if abs(bearing) > 0.5 * lidar.fov:
+        return False
+    beam = int(np.argmin(np.abs(lidar.angles() - bearing)))
+    distance = math.hypot(dx, dy)
+    if walls[beam] < distance + SIGHT_MARGIN:
+        return False  # a wall stands between them
+    near = distance - 0.5 * math.hypot(footprint.length, footprint.width) - SIGHT_MARGIN
+    assert near <= ranges[beam] <= distance + SIGHT_MARGIN, (ranges[beam], distance, walls[beam])
+    return True

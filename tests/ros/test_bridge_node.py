@@ -139,3 +139,112 @@ def test_env_on_sim_ros_drives_resets_and_detects_collisions(request, bridge_t, 
         env.close()
     finally:
         stop(bridge)
+
+
+# Two cars (ros.bridge.cars=2), both on the grid's first two slots close enough that each starts
+# in the other's field of view: the opponent 0.3 m behind the ego and 0.6 m across.
+TWO_CARS = ["ros.bridge.cars=2", "race.grid.spacing=0.3"]
+STREAMS = ("/scan", "/ego_racecar/odom", "/opp_scan", "/opp_racecar/odom")
+
+
+class Recorder:
+    """Both cars' scans and odometry, by stamp, and the commands of both drivers."""
+
+    def __init__(self) -> None:
+        from f1exp.ros.settings import QosProfile, ros_domain_id
+        from f1exp.ros.transport import make_transport
+
+        self.transport = t = make_transport("dds", "f1exp_test_recorder", ros_domain_id())
+        m, listen = t.msgs, QosProfile("reliable", 1000, "volatile")
+        self.by_stamp: dict[tuple[int, int], dict] = {}
+        self.drives = {"/drive": 0, "/opp_drive": 0}
+        for topic, msg_type in zip(STREAMS, (m.LaserScan, m.Odometry) * 2, strict=True):
+            t.subscribe(
+                topic, msg_type, lambda msg, topic=topic: self._on_stream(topic, msg), listen
+            )
+        for topic in self.drives:
+            t.subscribe(
+                topic, m.AckermannDriveStamped, lambda _, k=topic: self._on_drive(k), listen
+            )
+
+    def _on_stream(self, topic, msg) -> None:
+        stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
+        self.by_stamp.setdefault(stamp, {})[topic] = msg
+
+    def _on_drive(self, topic) -> None:
+        self.drives[topic] += 1
+
+    def spin_until(self, done, timeout: float, what: str) -> None:
+        import time
+
+        end = time.monotonic() + timeout
+        while not done():
+            if time.monotonic() > end:
+                raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+            self.transport.spin_once(0.05)
+
+    def complete(self) -> list[dict]:
+        """The steps of which all four streams came, in time order."""
+        return [self.by_stamp[k] for k in sorted(self.by_stamp) if len(self.by_stamp[k]) == 4]
+
+
+def test_two_drivers_race_their_cars_on_the_two_car_bridge(dds_env, tmp_path):
+    """f1exp-drive for the ego and f1exp-drive ros.car=opp, each on its own car's topics."""
+    from hydra.utils import instantiate
+
+    from f1exp.config import compose
+    from f1exp.envs.factory import build_lidar
+    from f1exp.ros.convert import yaw_of
+
+    from .conftest import sees_other_car, walls_only
+
+    recorder = Recorder()
+    drivers = [
+        launch("f1exp.ros.drive", dds_env, "dds", *FTG, f"hydra.run.dir={tmp_path / car}", *extra)
+        for car, extra in (("ego", []), ("opp", ["ros.car=opp"]))
+    ]
+    bridge = None
+    try:
+        # Both nodes are up once each publishes its stop commands on its own topic.
+        recorder.spin_until(lambda: all(recorder.drives.values()), STARTUP_S, "both drivers")
+        bridge = launch(
+            "f1exp.ros.bridge",
+            dds_env,
+            "dds",
+            *TWO_CARS,
+            f"ros.bridge.rate={RATE}",
+            f"ros.bridge.duration={DRIVE_S}",
+            f"hydra.run.dir={tmp_path / 'bridge'}",
+        )
+        recorder.spin_until(lambda: bridge.poll() is not None, STARTUP_S + DRIVE_S / RATE, "bridge")
+        assert bridge.returncode == 0, stop(bridge)
+        recorder.transport.spin_once(0.5)  # the last samples in flight
+    finally:
+        for driver in drivers:
+            stop(driver)
+        if bridge is not None:
+            stop(bridge)
+        recorder.transport.close()
+    summary = json.loads((tmp_path / "bridge" / "bridge.json").read_text())
+    assert summary["time"] == pytest.approx(DRIVE_S, abs=0.05)
+    # Both cars drove: over half a lap of the oval (71.4 m) each.
+    assert summary["progress"] > 0.5 and summary["opp"]["progress"] > 0.5, summary
+
+    steps = recorder.complete()
+    assert len(steps) > 0.9 * DRIVE_S / 0.04, len(steps)
+    cfg = compose([*SIM, *TWO_CARS])
+    walls, lidar = walls_only(cfg), build_lidar(cfg.env)
+    body = instantiate(cfg.vehicle).footprint
+    seen = {"/scan": 0, "/opp_scan": 0}
+    for step in steps:
+        poses = {}
+        for scan, odom in (STREAMS[:2], STREAMS[2:]):
+            p = step[odom].pose.pose
+            poses[scan] = np.array([p.position.x, p.position.y, yaw_of(p.orientation)])
+        for (scan, own), other in zip(poses.items(), reversed(poses.values()), strict=True):
+            ranges = np.asarray(step[scan].ranges)
+            seen[scan] += sees_other_car(ranges, walls(own), lidar, body, own, other)
+    assert seen["/scan"] > 0 and seen["/opp_scan"] > 0, seen  # each car saw the other
+    first = steps[0]
+    assert first["/opp_racecar/odom"].child_frame_id == "opp_racecar/base_link"
+    assert first["/opp_scan"].header.frame_id == "opp_racecar/laser"
