@@ -10,7 +10,7 @@ defaults:
   - override /hydra/launcher: joblib
 
 trainer:
-  minutes: 25
+  minutes: 22
   steps: 10000000     # not the budget here: trainer.minutes ends each run
 hydra:
   mode: MULTIRUN
