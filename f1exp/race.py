@@ -43,7 +43,7 @@ def race_circuits(cfg: DictConfig) -> list[str | None]:
 def races(cfg: DictConfig, run_dir: Path) -> dict:
     from hydra.core.hydra_config import HydraConfig
 
-    from f1exp.agents.drivers import build_drivers, driver_labels
+    from f1exp.agents.drivers import build_drivers, driver_envs, driver_labels
     from f1exp.envs.multi_car import build_parallel_env
     from f1exp.evaluation.leaderboard import name_circuit
     from f1exp.evaluation.provenance import provenance
@@ -74,12 +74,15 @@ def races(cfg: DictConfig, run_dir: Path) -> dict:
         if name is not None:
             name_circuit(one.track, name)
         one = race_config(one, len(nodes))
-        env = build_parallel_env(one)
-        drivers = build_drivers(one, nodes, "race.drivers", env.observation_space("car_0"))
-        try:
-            for j in range(seeds):
-                seed = int(cfg.seed) + j
-                grid = grid_order(settings.grid_order, len(nodes), j, seed)
+        # each driver's car under its own contract (a checkpoint's); built per grid, as a
+        # car's contract is its driver's
+        envs = driver_envs(one, nodes, "race.drivers")
+        drivers = build_drivers(one, nodes, "race.drivers")
+        for j in range(seeds):
+            seed = int(cfg.seed) + j
+            grid = grid_order(settings.grid_order, len(nodes), j, seed)
+            env = build_parallel_env(one, car_envs=[envs[g] for g in grid])
+            try:
                 stem = f"{safe_name(env.track.name)}_{seed}"
                 video = race_video(cfg.eval, video_dir, stem, [labels[g] for g in grid], grid,
                                    settings.laps, env.fleet.control_dt)  # fmt: skip
@@ -97,8 +100,8 @@ def races(cfg: DictConfig, run_dir: Path) -> dict:
                 save_race_png(env.track, [c.trajectory for c in cars], [c.driver for c in cars],
                               out / "races" / f"{safe_name(result.circuit)}_{seed}.png",
                               f"{result.circuit}, seed {seed}")  # fmt: skip
-        finally:
-            env.close()
+            finally:
+                env.close()
     summary = totals(done, labels)
     record = provenance(cfg, sim, ",".join(str(n) for n in race_circuits(cfg)), "cpu")
     record["agent"] = labels  # the drivers (cfg.agent is no driver of a race)

@@ -23,6 +23,8 @@ grid:
 # Each driver is an agent=OPTION of conf/agent/ with, optionally, its policy's settings changed,
 # a checkpoint, a factor on its speed commands and a name for the tables
 # (f1exp/agents/drivers.py): {agent: pure_pursuit, speed_scale: 0.85, policy: {...}, name: pp}.
+# A learned driver with a checkpoint ({agent: dreamer, checkpoint: PATH}) drives its car under
+# the checkpoint's observation contract (speed scale, action envelope; the race's LiDAR geometry).
 drivers: []
 laps: 2                # the race's length; a car that finishes drives on until the race ends
 grace: 10.0            # s after the leader's finish that the others may still finish
@@ -33,11 +35,20 @@ min_mean_speed: 1.0    # m/s: the slowest race pace time_limit=auto waits for
 overtake_margin: 0.5
 # Opponents in make_env's single-car env (f1exp/envs/opponents.py): when the list is non-empty the
 # learner is car 0 of a multi-car env (race.cars = 1 + opponents) whose other cars these drive,
-# each a driver node as above: [{agent: pure_pursuit, speed_scale: 0.9}].
+# each a driver node as above: [{agent: pure_pursuit, speed_scale: 0.9}], or a list of them (a
+# pool: one drawn per episode drives that car): [[{agent: ftg}, {agent: pure_pursuit}]].
 opponents: []
+# The learner's grid slot against race.opponents: pole (car 0's) | back (behind them all, the
+# opponents in their order ahead of it: it has to pass to lead).
+learner_start: pole
 # What builds the opponents' drivers from their nodes (a _target_: the env names no agent in code).
 opponent_drivers:
   _target_: f1exp.agents.drivers.build_drivers
+  _partial_: true
+# What gives each opponent's car its env node: the config's, or a learned driver's checkpoint's
+# observation contract (f1exp/agents/drivers.py: driver_envs).
+opponent_envs:
+  _target_: f1exp.agents.drivers.driver_envs
   _partial_: true
 # f1exp-race (experiments/race.yaml): the circuits raced (null: the configured track; with
 # track=circuit a list of names), the races per circuit (race j with seed + j), the folder.

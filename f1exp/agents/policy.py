@@ -39,6 +39,10 @@ class Policy(ABC):
         before `reset`, so that the episode repeats exactly). Apart from `reset` so that every
         driver's `reset()` keeps its signature."""
 
+    def use_track(self, track) -> None:  # noqa: B027 - only a map-reading policy has a track
+        """Drive on `track` from now on (a race on a new track every episode gives it each
+        episode's): a path follower replaces its path; a LiDAR-only policy ignores it."""
+
     def prepare(self) -> None:  # noqa: B027 - most policies have nothing to do ahead
         """Do now the part of the next `act` that needs no observation (the ROS node calls it
         after publishing, so that the next scan's answer has less to compute). Optional: `act`

@@ -96,16 +96,8 @@ class PurePursuit(Policy):
             raise ValueError(
                 "agent.policy: need speed_factor, search_window > 0, speed_preview >= 0"
             )
-        if reference == "raceline" and track.raceline is not None:
-            line = track.raceline
-            self.speeds = line.speed * speed_factor
-        else:
-            line = Raceline.from_path(
-                track.centerline, source=f"{track.name} centerline", **centerline
-            )
-            self.speeds = line.speed
-        self.line = line
-        self.xy, self.s, self.length = line.xy, line.s, line.length
+        self.reference, self.speed_factor, self.centerline = reference, speed_factor, centerline
+        self.search_window, self.lookahead_max = search_window, lookahead_max
         self.wheelbase = lf + lr
         self.understeer = understeer_gradient
         self.latency = latency
@@ -115,12 +107,25 @@ class PurePursuit(Policy):
         self.speed_preview = speed_preview
         self.speed_scale = context.contract.speed_scale
         self.actions = context.actions
+        self.use_track(track)
+
+    def use_track(self, track) -> None:
+        """Follow `track`'s raceline (or its centerline's speed profile) from now on."""
+        if self.reference == "raceline" and track.raceline is not None:
+            line = track.raceline
+            self.speeds = line.speed * self.speed_factor
+        else:
+            line = Raceline.from_path(
+                track.centerline, source=f"{track.name} centerline", **self.centerline
+            )
+            self.speeds = line.speed
+        self.line = line
+        self.xy, self.s, self.length = line.xy, line.s, line.length
         spacing = self.length / len(self.xy)
-        self.window = max(2, int(math.ceil(search_window / spacing)))
+        self.window = max(2, int(math.ceil(self.search_window / spacing)))
         # Points ahead of the nearest one that can hold the target (twice the longest reach).
-        self.ahead = int(math.ceil(2.0 * lookahead_max / spacing)) + 2
-        self._near: int | None = None
-        self._joined = False  # on the line: the rejoin speed cap is off
+        self.ahead = int(math.ceil(2.0 * self.lookahead_max / spacing)) + 2
+        self.reset()
 
     def reset(self) -> None:
         self._near = None

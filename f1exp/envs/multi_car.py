@@ -15,8 +15,16 @@ others' bodies. On top of RaceEnv's rules, the race's (conf/race/default.yaml, R
   ["car_contact"]), `none` nothing. Wall contacts end a car's episode as RaceEnv's collisions
   do (env.terminate_on_collision);
 - position: info["position"], 1 for the car with the most laps driven from the line;
+- the racing reward terms (f1exp.envs.rewards.RaceTerm, reward=race): each car's metres gained
+  on the car ahead, overtakes (race.overtake_margin) and contact at fault, paid into its reward
+  and info["reward_terms"] after every step;
 - a car whose episode ended leaves `agents` and stands where it is (target speed 0), an
   obstacle to the others, until the next reset.
+
+Cars may drive under different observation contracts (`car_envs`: a checkpoint's speed scale,
+action envelope or pooling, f1exp.agents.drivers), all on one LiDAR geometry (the fleet casts
+one sensor). With env.new_track_each_episode every reset builds a new track (its seed drawn
+from the reset's) and a fleet on it.
 
 Reset options: {"poses": [[x, y, yaw], ...]} places the cars exactly there instead of the grid
 (others are warned of and ignored: PettingZoo's API test passes some).
@@ -32,7 +40,8 @@ import numpy as np
 from pettingzoo import ParallelEnv
 
 from f1exp.envs.race_env import RaceEnv
-from f1exp.envs.race_rules import RaceRules, race_order
+from f1exp.envs.race_rules import RaceRules, RaceTracker, race_order
+from f1exp.envs.rewards import RaceStep
 from f1exp.sim.fleet import Fleet
 
 RESET_OPTIONS = ("poses",)
@@ -41,8 +50,15 @@ RESET_OPTIONS = ("poses",)
 class MultiCarEnv(ParallelEnv):
     metadata = {"name": "f1exp_race_v0", "render_modes": []}
 
-    def __init__(self, seats: list[RaceEnv], fleet: Fleet, rules: RaceRules) -> None:
+    def __init__(
+        self, seats: list[RaceEnv], fleet: Fleet, rules: RaceRules, new_track=None, new_fleet=None
+    ) -> None:
+        """`new_track(seed)` and `new_fleet(track)`: a new track and its fleet every reset."""
         self.seats, self.fleet, self.rules = seats, fleet, rules
+        self.new_track, self.new_fleet = new_track, new_fleet
+        self._tracks = np.random.default_rng()
+        self.tracker = RaceTracker(len(seats), rules.overtake_margin)
+        self.slots = list(range(len(seats)))  # car k starts from grid slot slots[k] (0 = pole)
         self.possible_agents = [f"car_{k}" for k in range(len(seats))]
         self.agents: list[str] = []
         self.render_mode = None
@@ -56,6 +72,8 @@ class MultiCarEnv(ParallelEnv):
         return self.seats[self._index[agent]].action_space
 
     def reset(self, seed: int | None = None, options: dict | None = None):
+        if self.new_track is not None:
+            self._use_new_track(seed)
         line = self._start_line(seed)
         poses = self._start_poses(options, line)
         starts = [
@@ -73,6 +91,7 @@ class MultiCarEnv(ParallelEnv):
             distance = (seat.laps.s - line + half) % self.track.length - half
             seat.laps.reset(seat.laps.s, seat.t, distance=distance)
             infos[agent] = seat._info(state, seat._last_scan, collision=False)
+        self.tracker.reset([seat.laps.distance for seat in self.seats])
         self._add_race_info(infos)
         return observations, infos
 
@@ -80,6 +99,7 @@ class MultiCarEnv(ParallelEnv):
         missing = [a for a in self.agents if a not in actions]
         if missing:
             raise ValueError(f"step needs an action for every car still racing, missing {missing}")
+        racing = [agent in self.agents for agent in self.possible_agents]  # before the step
         chosen, commands = {}, []
         for agent, seat in zip(self.possible_agents, self.seats, strict=True):
             if agent in self.agents:
@@ -102,6 +122,7 @@ class MultiCarEnv(ParallelEnv):
                 elif self.rules.contact == "penalty":
                     rewards[agent] -= self.rules.contact_penalty
                     infos[agent]["reward_terms"]["car_contact"] = -self.rules.contact_penalty
+        self._pay_race_terms(racing, rewards, infos)
         self._add_race_info(infos)
         self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
         return observations, rewards, terminations, truncations, infos
@@ -131,11 +152,34 @@ class MultiCarEnv(ParallelEnv):
                 stacklevel=3,
             )
         if "poses" not in options:
-            return self.rules.grid(self.track, line)
+            grid = self.rules.grid(self.track, line)
+            return [grid[slot] for slot in self.slots]
         poses = [np.asarray(p, dtype=np.float64) for p in options["poses"]]
         if len(poses) != len(self.seats):
             raise ValueError(f"reset option 'poses' needs {len(self.seats)} poses (race.cars)")
         return poses
+
+    def _use_new_track(self, seed: int | None) -> None:
+        """A new track (seeded from the reset's seed, else the next draw) and a fleet on it."""
+        if seed is not None:
+            self._tracks = np.random.default_rng(seed)
+        self.track = self.new_track(int(self._tracks.integers(2**31)))
+        self.fleet.close()
+        self.fleet = self.new_fleet(self.track)
+        for k, seat in enumerate(self.seats):
+            seat.sim_factory = lambda _track, k=k: self.fleet.car(k)
+            seat._use_track(self.track)
+
+    def _pay_race_terms(self, racing: list[bool], rewards: dict, infos: dict) -> None:
+        """Each stepped car's racing reward terms (none to pay when the reward has none)."""
+        steps = self.tracker.step([seat.laps.distance for seat in self.seats], racing)
+        for agent in self.agents:
+            k = self._index[agent]
+            gained, net = steps[k]
+            step = RaceStep(gained, net, self._at_fault(k), self.track.length)
+            total, parts = self.seats[k].reward.race(step)
+            rewards[agent] += total
+            infos[agent]["reward_terms"].update(parts)
 
     def _at_fault(self, k: int) -> bool:
         return any(c.cause == "car" and c.at_fault for c in self.fleet.contacts(k))
@@ -148,34 +192,56 @@ class MultiCarEnv(ParallelEnv):
             info["contacts"] = [c.as_dict() for c in self.fleet.contacts(k)]
 
 
-def build_parallel_env(cfg, render_mode: str | None = None) -> MultiCarEnv:
+# The sensor geometry the fleet casts for every car: its cars may differ in all else a contract
+# holds (pooling, speed scale, action envelope), not in these.
+SHARED_LIDAR = ("beams", "fov", "max_range", "min_range", "offset")
+
+
+def check_shared_lidar(car_envs: list) -> None:
+    """Refuse cars whose env.lidar geometry differs from car 0's (the fleet casts one LiDAR)."""
+    first = car_envs[0].lidar
+    for k, env in enumerate(car_envs[1:], start=1):
+        for key in SHARED_LIDAR:
+            if env.lidar[key] != first[key]:
+                raise ValueError(
+                    f"car {k} needs env.lidar.{key}={env.lidar[key]}, car 0 has {first[key]}: "
+                    "the cars of a race share one LiDAR geometry (the fleet casts one sensor)"
+                )
+
+
+def build_parallel_env(cfg, render_mode: str | None = None, car_envs=None) -> MultiCarEnv:
     """The multi-car env from the composed config (the one make_env composes); `render_mode`:
-    each car's RaceEnv's (its render() draws that car)."""
+    each car's RaceEnv's (its render() draws that car); `car_envs`: car k's env node (its
+    observation contract), else cfg.env for every car."""
+    from functools import partial
+
     from f1exp.envs.factory import build_track, race_env_kwargs
     from f1exp.sim.fleet import build_fleet
 
-    if cfg.env.new_track_each_episode:
-        raise ValueError(
-            "env.new_track_each_episode is not supported by the multi-car env (its cars share "
-            "one track): set it false"
-        )
     rules = RaceRules.from_config(cfg.race)
+    car_envs = [cfg.env] * rules.cars if car_envs is None else list(car_envs)
+    if len(car_envs) != rules.cars:
+        raise ValueError(f"{len(car_envs)} car env nodes for race.cars={rules.cars}")
+    check_shared_lidar(car_envs)
     track = build_track(cfg.track)
-    kwargs = [race_env_kwargs(cfg, render_mode, track=track) for _ in range(rules.cars)]
+    kwargs = []
+    for env in car_envs:
+        car = cfg.copy()
+        car.env = env
+        kwargs.append(race_env_kwargs(car, render_mode, track=track))
     first = kwargs[0]
-    fleet = build_fleet(
-        cfg.sim,
-        track=track,
-        vehicle=first["vehicle"],
-        lidar=first["lidar"],
-        cars=rules.cars,
-        fault_speed=rules.fault_speed,
-    )
+    new_fleet = partial(build_fleet, cfg.sim, vehicle=first["vehicle"], lidar=first["lidar"],
+                        cars=rules.cars, fault_speed=rules.fault_speed)  # fmt: skip
+    fleet = new_fleet(track=track)
     seats = []
     for k, kw in enumerate(kwargs):
         kw.pop("sim_factory")
+        kw["track_factory"] = None  # the cars share a track: the race builds it (new_track)
         seats.append(RaceEnv(sim_factory=lambda _track, k=k: fleet.car(k), **kw))
-    return MultiCarEnv(seats, fleet, rules)
+    if not cfg.env.new_track_each_episode:
+        return MultiCarEnv(seats, fleet, rules)
+    return MultiCarEnv(seats, fleet, rules, new_track=partial(build_track, cfg.track),
+                       new_fleet=lambda t: new_fleet(track=t))  # fmt: skip
 
 
 def make_parallel_env(*overrides: str, **choices) -> MultiCarEnv:

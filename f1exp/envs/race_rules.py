@@ -18,6 +18,7 @@ class RaceRules:
     grid_behind: float  # m from the start line back to the pole slot
     grid_spacing: float  # m along the centerline between slots
     grid_stagger: float  # m left (even slots) or right (odd slots) of the centerline
+    overtake_margin: float = 0.0  # m one car must lead another by, having trailed it, to pass
 
     def __post_init__(self) -> None:
         if self.cars < 1:
@@ -26,6 +27,8 @@ class RaceRules:
             raise ValueError(f"race.contact must be one of {CONTACT_RULES}, got {self.contact!r}")
         if self.contact_penalty < 0 or self.fault_speed < 0:
             raise ValueError("race.contact_penalty and race.fault_speed must be >= 0")
+        if self.overtake_margin < 0:
+            raise ValueError(f"race.overtake_margin must be >= 0 m, got {self.overtake_margin}")
         if self.grid_behind < 0 or self.grid_spacing <= 0:
             raise ValueError(
                 f"need race.grid.behind >= 0 and race.grid.spacing > 0 m, got "
@@ -42,6 +45,7 @@ class RaceRules:
             grid_behind=float(race.grid.behind),
             grid_spacing=float(race.grid.spacing),
             grid_stagger=float(race.grid.stagger),
+            overtake_margin=float(race.overtake_margin),
         )
 
     def slot_behind(self, k: int) -> float:
@@ -72,3 +76,62 @@ def race_order(progress: list[float]) -> list[int]:
     for place, k in enumerate(order, start=1):
         position[k] = place
     return position
+
+
+def order_matrix(progress) -> np.ndarray:
+    """ahead[i, j]: car i is ahead of car j (more progress; a tie goes to the lower slot)."""
+    p = np.asarray(progress, dtype=np.float64)
+    k = np.arange(len(p))
+    return (p[:, None] > p[None, :]) | ((p[:, None] == p[None, :]) & (k[:, None] < k[None, :]))
+
+
+def passes(ahead: np.ndarray, progress, racing, margin: float) -> list[tuple[int, int]]:
+    """The overtakes (by, on) since `ahead` was last updated, which it is: between two cars both
+    racing, the one behind leading by more than `margin` (progress' unit). The margin keeps two
+    cars side by side, whose centreline projections swap back and forth, from counting as many
+    passes; a car out of the race is passed for nothing."""
+    made = []
+    for i in range(len(progress)):
+        for j in range(len(progress)):
+            if i == j or not (ahead[i, j] and racing[i] and racing[j]):
+                continue
+            if progress[j] - progress[i] > margin:  # j, behind i, now leads it by the margin
+                ahead[i, j], ahead[j, i] = False, True
+                made.append((j, i))
+    return made
+
+
+def car_ahead(distance, k: int, racing) -> int | None:
+    """The racing car directly ahead of car k in race order (None: k leads)."""
+    key = [(d, -j) for j, d in enumerate(distance)]
+    rivals = [j for j in range(len(distance)) if j != k and racing[j] and key[j] > key[k]]
+    return min(rivals, key=lambda j: key[j]) if rivals else None
+
+
+class RaceTracker:
+    """What each step did to each car's race, from the metres every car has driven since the
+    line: the metres it gained on the car directly ahead before the step (that car's, so a
+    pass is no jump) and its overtakes made minus suffered. The racing reward terms' input
+    (f1exp.envs.rewards.RaceStep)."""
+
+    def __init__(self, cars: int, margin: float) -> None:
+        self.cars, self.margin = cars, float(margin)
+        self.reset([0.0] * cars)
+
+    def reset(self, distance) -> None:
+        self.distance = np.asarray(distance, dtype=np.float64).copy()
+        self.ahead = order_matrix(self.distance)
+
+    def step(self, distance, racing) -> list[tuple[float, int]]:
+        """(m gained on the car ahead, passes made - suffered) per car; `racing`: per car,
+        whether it was still in the race at the step."""
+        before, now = self.distance, np.asarray(distance, dtype=np.float64).copy()
+        gained = []
+        for k in range(self.cars):
+            j = car_ahead(before, k, racing)
+            gained.append(0.0 if j is None else float((now[k] - before[k]) - (now[j] - before[j])))
+        made = passes(self.ahead, now, racing, self.margin)
+        net = [sum(by == k for by, _ in made) - sum(on == k for _, on in made)
+               for k in range(self.cars)]  # fmt: skip
+        self.distance = now
+        return list(zip(gained, net, strict=True))

@@ -27,6 +27,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from f1exp.envs.race_rules import order_matrix, passes
+
 FINISHED = "finished"
 OUT_REASONS = ("collision", "car_contact", "wrong_way", "grace", "time_limit")
 
@@ -98,10 +100,7 @@ class Standings:
         """The reset's infos, car by car: the grid order is the first order."""
         for k, info in enumerate(infos):
             self._record(k, info)
-        p = self.progress
-        self._ahead = (p[:, None] > p[None, :]) | (
-            (p[:, None] == p[None, :]) & (np.arange(self.cars)[:, None] < np.arange(self.cars))
-        )
+        self._ahead = order_matrix(self.progress)
 
     def step(self, time: float, infos: dict[int, dict], ended: dict[int, str | None]) -> None:
         """One step: `infos` of the cars the env stepped (by index), `ended` those whose episode
@@ -153,14 +152,9 @@ class Standings:
         self._pairs = now
 
     def _passes(self, time: float) -> None:
-        p = self.progress
-        for i in range(self.cars):
-            for j in range(self.cars):
-                if i == j or not (self._ahead[i, j] and self.racing(i) and self.racing(j)):
-                    continue
-                if p[j] - p[i] > self.margin:  # j, behind i, now leads it by the margin
-                    self._ahead[i, j], self._ahead[j, i] = False, True
-                    self.overtakes.append(Overtake(time, by=j, on=i))
+        racing = [self.racing(k) for k in range(self.cars)]
+        for by, on in passes(self._ahead, self.progress, racing, self.margin):
+            self.overtakes.append(Overtake(time, by=by, on=on))
 
     # -- reading it ------------------------------------------------------------------------
 

@@ -77,6 +77,7 @@ def race_config(cfg: DictConfig, cars: int) -> DictConfig:
     """The config of the race's multi-car env: the race's rules in place of the episode's."""
     cfg = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
     cfg.race.cars = cars
+    cfg.env.new_track_each_episode = False  # a race is on its track (the drivers' map too)
     cfg.env.start.speed = 0.0
     cfg.env.max_laps = None
     # The race keeps the clock; the env's own must never end a car first.

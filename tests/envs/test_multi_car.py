@@ -102,3 +102,64 @@ def test_each_car_sees_the_other_on_its_lidar():
     _, infos = env.reset(seed=0, options={"poses": [me, other]})
     assert infos["car_0"]["scan"][540] == pytest.approx(3.0 - 0.29, abs=1e-9)
     assert infos["car_0"]["position"] == 2  # behind the other car
+
+
+def test_reward_race_pays_the_gap_closed_and_contact_at_fault_only():
+    """reward=race, car_0 at full speed into car_1 crawling ahead: each step car_0's gap term is
+    0.625 x (its metres minus car_1's), car_1 (leading) gets none; at the contact car_0 (at
+    fault) pays a quarter lap at 1.25 per metre, car_1 nothing."""
+    steps, env = crash("none", overrides=["reward=race"])
+    length = env.track.length
+    for _, rewards, _, _, infos in steps:
+        terms = infos["car_0"]["reward_terms"]
+        assert infos["car_1"]["reward_terms"]["gap"] == 0.0
+        assert rewards["car_0"] == pytest.approx(sum(terms.values()))
+    gained = sum(s[4]["car_0"]["reward_terms"]["progress"] for s in steps) / 1.25
+    held = sum(s[4]["car_1"]["reward_terms"]["progress"] for s in steps) / 1.25
+    closed = sum(s[4]["car_0"]["reward_terms"]["gap"] for s in steps) / 0.625
+    assert closed == pytest.approx(gained - held) and closed > 2.0  # most of the 3.42 m
+    last = steps[-1][4]
+    assert last["car_0"]["reward_terms"]["contact"] == pytest.approx(-0.25 * length * 1.25)
+    assert last["car_1"]["reward_terms"]["contact"] == 0.0
+
+
+def test_reward_race_pays_an_overtake_to_the_car_that_passed():
+    """car_1 at full speed beside car_0 held at the slowest speed: when it leads by the margin it
+    gets the bonus, car_0 gives it back."""
+    env = f1exp.make_parallel_env(*FAST, "reward=race", "race.contact=none")
+    poses = [env.track.pose_at(4.0, 0.4), env.track.pose_at(2.0, -0.4)]
+    env.reset(seed=0, options={"poses": poses})
+    for _ in range(75):
+        _, _, _, _, infos = env.step({"car_0": SLOWEST, "car_1": FULL})
+        if infos["car_1"]["reward_terms"]["overtake"]:
+            break
+    assert infos["car_1"]["reward_terms"]["overtake"] == 12.5
+    assert infos["car_0"]["reward_terms"]["overtake"] == -12.5
+    assert infos["car_1"]["position"] == 1
+
+
+def test_cars_may_drive_under_their_own_contract_on_one_lidar():
+    from f1exp.config import compose
+    from f1exp.envs.multi_car import build_parallel_env
+
+    cfg = compose(list(FAST))
+    fast = cfg.env.copy()
+    fast.speed_scale, fast.action.v_max = 8.0, 8.0
+    env = build_parallel_env(cfg, car_envs=[cfg.env, fast])
+    assert [seat.contract.v_max for seat in env.seats] == [cfg.env.action.v_max, 8.0]
+    other = cfg.env.copy()
+    other.lidar.beams = 540
+    with pytest.raises(ValueError, match=r"car 1 needs env.lidar.beams=540.*one LiDAR"):
+        build_parallel_env(cfg, car_envs=[cfg.env, other])
+
+
+def test_a_new_track_each_episode_for_every_car():
+    env = f1exp.make_parallel_env("sim=single_track", "track=generator",
+                                  "env.new_track_each_episode=true")  # fmt: skip
+    env.reset(seed=1)
+    first = env.track.length
+    obs, _, _, _, _ = env.step({a: FULL for a in env.agents})
+    env.reset(seed=2)
+    assert env.track.length != first
+    assert all(seat.track is env.track for seat in env.seats)
+    assert set(env.step({a: FULL for a in env.agents})[0]) == {"car_0", "car_1"}

@@ -54,3 +54,54 @@ def test_f1exp_train_runs_against_opponents_unchanged(tmp_path):
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
     assert "done: 200 env steps" in done.stderr + done.stdout
+
+
+def test_the_head_to_head_preset_races_a_pool_from_the_back_on_generated_circuits():
+    """experiments=head_to_head composes (init_from the generalist, reward=race) and its env
+    runs: the learner from the back of a two-car grid, one opponent of the pool per episode
+    following each episode's new circuit."""
+    from f1exp.config import compose
+    from f1exp.envs.factory import build_env
+
+    cfg = compose(["experiments=head_to_head"])
+    assert cfg.init_from.endswith("experiments/results/generalist/agent.pt")
+    assert "gap" in cfg.reward.terms and "overtake" in cfg.reward.terms
+    env = build_env(cfg)
+    try:
+        assert isinstance(env, OpponentsEnv) and len(env.pools[0]) == 4
+        drawn, lengths = set(), set()
+        for seed in range(3):
+            obs, info = env.reset(seed=seed)
+            assert info["position"] == 2  # from the back
+            drawn.add(id(env.opponents[0]))
+            lengths.add(round(env.track.length, 3))
+            for _ in range(10):
+                obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+                assert set(info["reward_terms"]) >= {"gap", "overtake", "contact"}
+                if terminated or truncated:
+                    break
+        assert len(lengths) == 3  # a new circuit each episode
+        assert len(drawn) >= 2  # the pool's drivers take turns
+    finally:
+        env.close()
+
+
+def test_a_checkpoint_opponent_drives_under_its_contract():
+    from pathlib import Path
+
+    from f1exp.config import REPO_ROOT
+
+    agent = Path(REPO_ROOT) / "experiments" / "results" / "generalist" / "agent.pt"
+    if not agent.is_file():
+        pytest.skip("no shipped generalist in this checkout")
+    env = f1exp.make_env("track=oval", "sim=single_track",
+                         f"race.opponents=[{{agent: dreamer, checkpoint: '{agent}'}}]")  # fmt: skip
+    try:
+        assert env.learner.contract.v_max == 5.0  # the learner's car: the config's contract
+        assert env.race.seats[1].contract.speed_scale == 8.0  # the generalist's
+        env.reset(seed=0)
+        for _ in range(25):
+            env.step(env.action_space.sample())
+        assert env.race.seats[1].laps.distance > 1.0  # it drove off
+    finally:
+        env.close()

@@ -112,3 +112,67 @@ def test_the_lap_crash_preset_composes_to_the_lap_penalty():
     assert isinstance(crash, LapCollisionPenalty) and crash.per_metre == 1.25
     total, parts = reward(ctx(track_length=400.0, collision=True, delta_progress=0.0))
     assert parts["crash"] == pytest.approx(-0.5 * 400.0 * 1.25)
+
+
+# -- the racing terms (reward=race) -----------------------------------------------------------
+
+
+def race_step(**kw):
+    from f1exp.envs.rewards import RaceStep
+
+    base = dict(gained=0.0, passes=0, contact_at_fault=False, track_length=300.0)
+    base.update(kw)
+    return RaceStep(**base)
+
+
+def test_race_terms_by_hand():
+    """Gap closed by 0.4 m at 0.625 per metre -> 0.25; one pass at a bonus of 12.5 -> 12.5, one
+    suffered -> -12.5; contact at fault on a 300 m lap at a quarter lap x 1.25 per metre ->
+    -93.75, not at fault -> 0."""
+    from f1exp.envs.rewards import ContactPenalty, GapReward, OvertakeBonus
+
+    assert 0.625 * GapReward(0.625).race(race_step(gained=0.4)) == pytest.approx(0.25)
+    assert 0.625 * GapReward(0.625).race(race_step(gained=-0.2)) == pytest.approx(-0.125)
+    assert OvertakeBonus(1.0, bonus=12.5).race(race_step(passes=1)) == 12.5
+    assert OvertakeBonus(1.0, bonus=12.5).race(race_step(passes=-1)) == -12.5
+    contact = ContactPenalty(1.0, lap_share=0.25, per_metre=1.25)
+    assert contact.race(race_step(contact_at_fault=True)) == pytest.approx(-93.75)
+    assert contact.race(race_step(contact_at_fault=False)) == 0.0
+
+
+def test_race_terms_are_zero_in_a_one_car_step_and_paid_by_race():
+    from f1exp.envs.rewards import DistanceReward, GapReward, OvertakeBonus
+
+    reward = Reward({"progress": DistanceReward(1.25), "gap": GapReward(0.625),
+                     "overtake": OvertakeBonus(1.0, bonus=12.5)})  # fmt: skip
+    total, parts = reward(ctx(delta_progress=0.4 / 80.0))
+    assert parts == {"progress": pytest.approx(0.5), "gap": 0.0, "overtake": 0.0}
+    assert total == pytest.approx(0.5)
+    total, parts = reward.race(race_step(gained=0.4, passes=1))
+    assert parts == {"gap": pytest.approx(0.25), "overtake": 12.5}
+    assert total == pytest.approx(12.75)
+
+
+def test_the_race_tracker_scripted_two_cars():
+    """Car 1 starts 2 m behind car 0 (margin 0.5 m). It closes 0.3 m (gains 0.3; car 0, the
+    leader, gains nothing), passes by 1 m (one pass each way; it gains on car 0, the car that
+    was ahead, across the pass), then leads, car 0 now measured to it."""
+    from f1exp.envs.race_rules import RaceTracker
+
+    tracker = RaceTracker(2, margin=0.5)
+    tracker.reset([10.0, 8.0])
+    both = [True, True]
+    assert tracker.step([10.5, 8.8], both) == [(0.0, 0), (pytest.approx(0.3), 0)]
+    assert tracker.step([10.6, 11.6], both) == [(0.0, -1), (pytest.approx(2.7), 1)]
+    assert tracker.step([11.0, 11.8], both) == [(pytest.approx(0.2), 0), (0.0, 0)]
+    # side by side within the margin: no pass back
+    assert tracker.step([12.1, 11.8], both)[0][1] == 0
+
+
+def test_the_race_tracker_ignores_cars_out_of_the_race():
+    from f1exp.envs.race_rules import RaceTracker
+
+    tracker = RaceTracker(2, margin=0.5)
+    tracker.reset([10.0, 8.0])
+    # car 0 is out (stands): car 1 has no car ahead, and passing it is no overtake
+    assert tracker.step([10.0, 12.0], [False, True]) == [(0.0, 0), (0.0, 0)]

@@ -1,4 +1,5 @@
-"""The reward terms. Each sees one `StepContext` and returns its unweighted value."""
+"""The reward terms. Each sees one `StepContext` and returns its unweighted value; a racing
+term (`RaceTerm`) sees one `RaceStep` of the multi-car env instead, and is zero for one car."""
 
 from __future__ import annotations
 
@@ -107,3 +108,66 @@ class ActionRatePenalty(RewardTerm):
         # plain floats: two components, where numpy's per-call overhead is most of the cost
         now, before = np.asarray(ctx.action).tolist(), np.asarray(ctx.prev_action).tolist()
         return -sum((a - b) ** 2 for a, b in zip(now, before, strict=True))
+
+
+# -- racing terms: what a step did to the car's race against the others -----------------------
+
+
+class RaceStep(NamedTuple):
+    """One car's step of a race, from the multi-car env (f1exp.envs.race_rules.RaceTracker)."""
+
+    gained: float  # m gained this step on the car that was directly ahead before it (0: leading)
+    passes: int  # overtakes made this step minus overtakes suffered (race.overtake_margin)
+    contact_at_fault: bool  # in a car-car contact at fault (race.fault_speed)
+    track_length: float  # m
+
+
+class RaceTerm(RewardTerm):
+    """A term paid on the race, not on one car's step: `race(step)`. In a one-car env (no car
+    ahead, none to pass or touch) it is zero: it is logged as 0 and the car trains as if it
+    were off. The multi-car env (and the opponents env over it) pays it from `race`."""
+
+    def __call__(self, ctx: StepContext) -> float:
+        return 0.0
+
+    @abstractmethod
+    def race(self, step: RaceStep) -> float:
+        """The term's unweighted value for this step of the race."""
+
+
+class GapReward(RaceTerm):
+    """Metres gained this step on the car directly ahead (its lead in laps driven, in metres,
+    shrinking): own progress minus that car's. Zero for the leader, so catching a car pays on
+    top of the distance term and a car pulling away costs; once a car is passed the next one
+    ahead is the reference (no jump: the gap's change is measured to the same car)."""
+
+    def race(self, step: RaceStep) -> float:
+        return step.gained
+
+
+class OvertakeBonus(RaceTerm):
+    """+bonus per overtake made, -bonus per overtake suffered (passes as race_rules counts
+    them, by race.overtake_margin). Paying both ways keeps a pass from being farmed: letting a
+    car by to pass it again earns nothing."""
+
+    def __init__(self, weight: float, bonus: float) -> None:
+        super().__init__(weight)
+        self.bonus = bonus
+
+    def race(self, step: RaceStep) -> float:
+        return self.bonus * step.passes
+
+
+class ContactPenalty(RaceTerm):
+    """-(the distance reward of `lap_share` of a lap) on a step in a car-car contact at fault
+    (race_rules' fault: the car whose velocity points into the other): causing contact priced
+    in laps, as LapCollisionPenalty prices a crash. The car hit (not at fault) pays nothing."""
+
+    def __init__(self, weight: float, lap_share: float, per_metre: float) -> None:
+        super().__init__(weight)
+        self.lap_share, self.per_metre = lap_share, per_metre
+
+    def race(self, step: RaceStep) -> float:
+        if not step.contact_at_fault:
+            return 0.0
+        return -self.lap_share * step.track_length * self.per_metre

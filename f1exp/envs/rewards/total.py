@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from f1exp.envs.rewards.terms import RewardTerm, StepContext
+from f1exp.envs.rewards.terms import RaceStep, RaceTerm, RewardTerm, StepContext
 
 
 class Reward:
@@ -19,6 +19,16 @@ class Reward:
         self.terms = dict(terms)
 
     def __call__(self, ctx: StepContext) -> tuple[float, dict[str, float]]:
-        """Total reward and each weighted term (for logging as reward/<name>)."""
+        """Total reward and each weighted term (for logging as reward/<name>); the race
+        terms are 0 here: `race` pays them."""
         parts = {name: term.weight * term(ctx) for name, term in self.terms.items()}
+        return float(sum(parts.values())), parts
+
+    def race(self, step: RaceStep) -> tuple[float, dict[str, float]]:
+        """The race terms' total and each weighted one, for one car's step of a race."""
+        parts = {
+            name: term.weight * term.race(step)
+            for name, term in self.terms.items()
+            if isinstance(term, RaceTerm)
+        }
         return float(sum(parts.values())), parts
