@@ -224,12 +224,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             envs.close()
     ended_by = "steps" if counters.step >= int(t.steps) else "minutes"
     log.info(
-        "done (%s budget): %d env steps, %d updates, %d episodes, %.1f training minutes -> %s",
-        ended_by,
+        "done: %d env steps, %d updates, %d episodes, %.1f training minutes (%s budget) -> %s",
         counters.step,
         counters.updates,
         counters.episodes,
         counters.seconds / 60,
+        ended_by,
         run_dir,
     )
     return {
