@@ -61,10 +61,13 @@ def at_minutes(run: list[Point], minutes: float) -> Point | None:
 
 def common_budget(runs: list[list[Point]]) -> tuple[int | None, float | None]:
     """The largest env step, and training minute, that every run's evaluations reached (None:
-    some run has no evaluation, or no minutes logged)."""
+    some run has no evaluation, or no minutes logged). The step is the largest one every run
+    evaluated at (the periodic evaluations' grid, not a final evaluation at a run's own odd
+    last step); without one in common, the smallest of the runs' last steps."""
     if not runs or any(not r for r in runs):
         return None, None
-    step = min(r[-1].step for r in runs)
+    shared = set.intersection(*({p.step for p in r} for r in runs))
+    step = max(shared) if shared else min(r[-1].step for r in runs)
     timed = [[p.minutes for p in r if p.minutes is not None] for r in runs]
     minutes = None if any(not t for t in timed) else min(max(t) for t in timed)
     return step, minutes

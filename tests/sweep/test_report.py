@@ -178,3 +178,16 @@ def test_groups_are_compared_at_equal_env_steps_and_at_equal_minutes(tmp_path):
     assert fast[1].startswith("10,000 [") and fast[2].startswith("2.10 [")  # 2.0, 2.1, 2.2
     assert fast[3].startswith("30.0 [") and fast[4] == "3 of 3"
     assert cells(minutes_part, "slow")[1].startswith("2,000 [")
+
+
+def test_the_equal_step_is_one_every_run_evaluated_at():
+    """A run cut by a time budget ends with a final evaluation at its own odd step (2,480): the
+    comparison is at the grid's 2,000, not at 2,480 with the other run's 2,000 beside it."""
+    from f1exp.sweep.matched import Point, common_budget
+
+    def run(steps):
+        return [Point(s, s / 100, 1.0, 0.0, 30.0) for s in steps]
+
+    step, minutes = common_budget([run([1000, 2000, 2480]), run([1000, 2000, 3000])])
+    assert step == 2000 and minutes == 24.8
+    assert common_budget([run([1000, 2480]), run([1500, 3000])]) == (2480, 24.8)
