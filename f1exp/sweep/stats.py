@@ -6,6 +6,7 @@ them."""
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -50,6 +51,10 @@ def iqm_interval(
     if x.size < min_runs:
         return Estimate(tuple(x.tolist()), point, None, None)
     from rliable import library, metrics
+
+    # rliable logs a line per estimate through absl ("Calculating estimates for group ..."):
+    # dozens at the end of every sweep
+    logging.getLogger("absl").setLevel(logging.WARNING)
 
     scores = {"group": x.reshape(-1, 1)}  # runs x tasks: one task, the track
     # rliable 1.2 draws its resamples from numpy's global generator whatever random_state it is
