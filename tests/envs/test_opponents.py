@@ -100,8 +100,10 @@ def test_a_checkpoint_opponent_drives_under_its_contract():
         assert env.learner.contract.v_max == 5.0  # the learner's car: the config's contract
         assert env.race.seats[1].contract.speed_scale == 8.0  # the generalist's
         env.reset(seed=0)
+        straight = np.zeros(env.action_space.shape, np.float32)  # the learner's car: straight on
         for _ in range(25):
-            env.step(env.action_space.sample())
+            *_, terminated, truncated, _ = env.step(straight)
+            assert not (terminated or truncated)
         assert env.race.seats[1].laps.distance > 1.0  # it drove off
     finally:
         env.close()
