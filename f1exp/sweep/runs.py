@@ -12,6 +12,7 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from f1exp import run_record
+from f1exp.sweep.matched import points
 
 # A run that wrote no run.json (before the record existed) is known only by its events.
 LEGACY = "unknown"
@@ -22,6 +23,7 @@ class Run:
     path: Path
     status: str
     record: dict = field(default_factory=dict)
+    _scalars: dict | None = field(default=None, repr=False, compare=False)
 
     @property
     def error(self) -> str | None:
@@ -44,8 +46,12 @@ class Run:
         return str(value)
 
     def scalars(self) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
-        """TensorBoard scalars: tag -> (steps, values, wall times)."""
-        return read_scalars(self.path / "tb") if (self.path / "tb").is_dir() else {}
+        """TensorBoard scalars: tag -> (steps, values, wall times); read once (the report's
+        tables, curves and comparisons all ask)."""
+        if self._scalars is None:
+            tb = self.path / "tb"
+            self._scalars = read_scalars(tb) if tb.is_dir() else {}
+        return self._scalars
 
 
 def _hydra_choices(path: Path) -> dict:
@@ -93,14 +99,7 @@ def read_scalars(tb_dir: Path) -> dict[str, tuple[np.ndarray, np.ndarray, np.nda
 
 def first_clean_lap(scalars: dict) -> int | None:
     """The env step of the first evaluation that lapped without a collision."""
-    if "eval/progress" not in scalars or "eval/collision_rate" not in scalars:
-        return None
-    steps, progress, _ = scalars["eval/progress"]
-    collisions = dict(zip(*scalars["eval/collision_rate"][:2], strict=True))
-    for step, value in zip(steps, progress, strict=True):
-        if value >= 1.0 and collisions.get(step) == 0.0:
-            return int(step)
-    return None
+    return next((p.step for p in points(scalars) if p.clean), None)
 
 
 def last(scalars: dict, tag: str) -> float | None:
