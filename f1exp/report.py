@@ -3,8 +3,10 @@
 Reads every run below the folders (each run's run.json and TensorBoard events) and writes
 report.md (per group: final evaluation as the interquartile mean with a stratified bootstrap
 confidence interval over seeds (rliable; from 3 runs on, below that the values), env steps and
-training minutes to the first clean lap, updates/s; failed and unfinished runs), runs.csv (one
-row per run), curves.png (each run, the group's median and min-max band) and profile.png (the
+training minutes to the first clean lap, updates/s, env steps/s; the groups at an equal env step
+and at an equal training minute; failed and unfinished runs), runs.csv (one row per run),
+curves.png (each run, the group's median and min-max band, against env steps and training
+minutes) and profile.png (the
 fraction of runs beyond each final progress). Groups: by default the runs that differ only in
 their seed; `--group encoder` (a config group) or `--group agent.opt.lr` (any config key) as
 each run recorded it when it started.

@@ -2,9 +2,9 @@
 runs sharing the value of a config group or key), the final evaluation as the interquartile
 mean with a stratified bootstrap 95 % confidence interval over seeds (rliable; the values
 themselves below 3 runs), the env steps and training minutes to the first clean lap,
-updates/s; failed and unfinished runs listed with their reason. Written as report.md,
-runs.csv, curves.png and profile.png (f1exp-report; Hydra's sweeps write it into their folder
-at the end)."""
+updates/s, env steps/s; the groups at an equal budget (f1exp/sweep/matched.py); failed and
+unfinished runs listed with their reason. Written as report.md, runs.csv, curves.png and
+profile.png (f1exp-report; Hydra's sweeps write it into their folder at the end)."""
 
 from __future__ import annotations
 
