@@ -4,7 +4,8 @@ against f1tenth_gym, run side by side.
 
     uv run python experiments/bench_sim.py [--backends mujoco single_track] [--steps 2000]
         [--tracks oval spielberg] [--ray-geoms mesh box]
-        [--env [--workers 1 2] [--repeats 5] [--control-dt 0.04] [--peer f1tenth_gym|none]
+        [--env [--workers 1 2] [--repeats 5] [--control-dt 0.04] [--cars 2]
+               [--peer f1tenth_gym|none]
                [--f1tenth-gym-source git+https://github.com/f1tenth/f1tenth_gym@main]]
 
 Backends come from conf/sim/<name>.yaml, the car from conf/vehicle/f1tenth.yaml, the LiDAR
@@ -18,23 +19,27 @@ sim.lidar_caster=mujoco (mj_multiRay). Rates are given per CPU second of the pro
 cores) and per wall-clock second; the machine line at the end gives the load average before and
 after the runs.
 
-`--env` times f1exp.make_env's full RaceEnv (noise off) driven by the same pure pursuit on
-Spielberg (the oval without it, or with `--env-track oval`); one control step is one env.step:
-the backend's physics for control_dt and one 1080-beam scan. With `--workers` N > 1, N such envs
-step together in N worker processes (f1exp.envs.vector, as trainer.workers=process), timed per
-wall second for all envs together (random actions). Beside them runs f1tenth_gym (`--peer`, on
-by default), interleaved: each of the `--repeats` rounds runs every backend, then f1tenth_gym,
-for `--steps` control steps each; the table gives medians and the ratios to the first backend and
-to f1tenth_gym from this run. f1tenth_gym (f110_gym's F110Env through gym.make, one car, RK4 at
-0.01 s, 1080 beams over 4.7 rad, its defaults) steps its physics at 0.01 s and scans at every
-physics step, so one control step there is control_dt / 0.01 env.step calls (4 RK4 steps and 4
-scans at 25 Hz), each with its iTTC crash check. It drives on a map rasterised in the run from
-the same track's walls at 0.05 m/px (experiments/peers/f1tenth_map.py: the road free, the rest
-occupied), under the same pure pursuit (the centerline shipped to the driver every 0.02 m), the
-same speed target, from the centerline's start (its pose is the centre of gravity, ours
-base_link), in its own process (experiments/peers/f1tenth_gym_driver.py); the output gives the
-median difference between its scan and our exact one at the start pose (its scan reads up to a
-pixel long).
+`--env` times f1exp.make_env's full RaceEnv (noise off) driven by the same pure pursuit on Spielberg
+(the oval without it, or with `--env-track oval`); one control step is one env.step: the backend's
+physics for control_dt and one 1080-beam scan. With `--workers` N > 1, N such envs step together in
+N worker processes (f1exp.envs.vector, as trainer.workers=process), timed per wall second for all
+envs together (random actions). Beside them runs f1tenth_gym (`--peer`, on by default), interleaved:
+each of the `--repeats` rounds runs every backend, then f1tenth_gym, for `--steps` control steps
+each; the table gives medians and the ratios to the first backend and to f1tenth_gym from this run.
+With `--cars` N > 1 each round also times N cars racing in f1exp.make_parallel_env (one fleet: every
+car's LiDAR sees the others' bodies, car-car contact checked every step) on the race grid
+(conf/race/default.yaml), each car under its own pure pursuit, one control step advancing every car;
+a crash of any car resets the race inside the timing. Its rows give the ratio to the same backend's
+one-car env ("x 1 car"), and f1tenth_gym runs at num_agents=N from the same grid poses beside its
+one-car run. f1tenth_gym (f110_gym's F110Env through gym.make, one car, RK4 at 0.01 s, 1080 beams
+over 4.7 rad, its defaults) steps its physics at 0.01 s and scans at every physics step, so one
+control step there is control_dt / 0.01 env.step calls (4 RK4 steps and 4 scans at 25 Hz), each with
+its iTTC crash check. It drives on a map rasterised in the run from the same track's walls at 0.05
+m/px (experiments/peers/f1tenth_map.py: the road free, the rest occupied), under the same pure
+pursuit (the centerline shipped to the driver every 0.02 m), the same speed target, from the
+centerline's start (its pose is the centre of gravity, ours base_link), in its own process
+(experiments/peers/f1tenth_gym_driver.py); the output gives the median difference between its scan
+and our exact one at the start pose (its scan reads up to a pixel long).
 
 f1tenth_gym is not on PyPI. On first use it is installed into its own environment,
 ~/.cache/f1exp/peers/f1tenth_gym, from `--f1tenth-gym-source` at its ref (a `git+URL@ref`, or a
@@ -212,6 +217,8 @@ def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
     scaler = env.unwrapped.actions
     wheelbase = float(instantiate(group_option("vehicle", "f1tenth")).wheelbase)
     speed = 2.0 * (args.speed - scaler.v_min) / (scaler.v_max - scaler.v_min) - 1.0
+    env.reset(seed=0)
+    env.step(np.zeros(2, np.float32))  # untimed: compiled code loads on its first calls
     _, info = env.reset(seed=0)
     s, clock = 0.0, Clock()
     for _ in range(args.steps):
@@ -225,6 +232,49 @@ def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
             s = 0.0
     env.close()
     return args.steps / clock.cpu, args.steps / clock.wall
+
+
+def bench_race(name: str, args) -> tuple[float, float]:
+    """--cars cars in make_parallel_env, each under bench_env's pure pursuit (its steering
+    computed outside the timing); any car's crash resets the race inside the timing."""
+    import f1exp
+
+    env = f1exp.make_parallel_env(*env_overrides(name, args), f"race.cars={args.cars}")
+    wheelbase = float(instantiate(group_option("vehicle", "f1tenth")).wheelbase)
+    seats = dict(zip(env.possible_agents, env.seats, strict=True))
+    env.reset(seed=0)
+    env.step({a: np.zeros(2, np.float32) for a in seats})  # untimed, as bench_env's
+    _, infos = env.reset(seed=0)
+    hints = {a: None for a in seats}
+    clock = Clock()
+    for _ in range(args.steps):
+        actions = {}
+        for agent, seat in seats.items():
+            steer, hints[agent] = pursuit(
+                seat.track, infos[agent]["pose"], hints[agent], args.lookahead, wheelbase
+            )
+            lo, hi = seat.actions.v_min, seat.actions.v_max
+            speed = 2.0 * (args.speed - lo) / (hi - lo) - 1.0
+            actions[agent] = np.array([steer / seat.actions.steer_max, speed], np.float32)
+        with clock:
+            _, _, terminated, truncated, infos = env.step(actions)
+            ended = any(terminated.values()) or any(truncated.values())
+            if ended:
+                _, infos = env.reset()
+        if ended:
+            hints = {a: None for a in seats}
+    env.close()
+    return args.steps / clock.cpu, args.steps / clock.wall
+
+
+def grid_poses(args) -> np.ndarray:
+    """The race grid's start poses (cars x 3) on the --env track: f1tenth_gym starts there."""
+    import f1exp
+
+    env = f1exp.make_parallel_env(*env_overrides("single_track", args), f"race.cars={args.cars}")
+    _, infos = env.reset(seed=0)
+    env.close()
+    return np.array([infos[a]["pose"] for a in env.possible_agents])
 
 
 def bench_workers(overrides: list[str], args, workers: int) -> float:
@@ -265,6 +315,9 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5, help="--env: runs per figure (median)")
     parser.add_argument(
         "--control-dt", type=float, default=None, help="--env: sim.control_dt (s), all backends"
+    )
+    parser.add_argument(
+        "--cars", type=int, default=1, help="--env: also N cars racing (make_parallel_env)"
     )
     parser.add_argument(
         "--peer", choices=["f1tenth_gym", "none"], default="f1tenth_gym", help="--env: run beside"
@@ -308,8 +361,9 @@ def main() -> None:
     print(machine(load_before))  # after the runs: the load average before and after them
 
 
-def start_peer(args, track, vehicle, control_dt: float, folder: Path):
-    """The f1tenth_gym driver on `track`'s walls, or None with the reason printed."""
+def start_peer(args, track, vehicle, control_dt: float, folder: Path, agents: int = 1):
+    """The f1tenth_gym driver with `agents` cars on `track`'s walls, or None with the reason
+    printed."""
     substeps = control_dt / 0.01
     if not math.isclose(substeps, round(substeps)):
         print(f"f1tenth_gym: not run: control_dt {control_dt} s is no multiple of its 0.01 s")
@@ -320,14 +374,17 @@ def start_peer(args, track, vehicle, control_dt: float, folder: Path):
         print(f"f1tenth_gym: not run, no install from {args.f1tenth_gym_source}: {e}")
         return None
     # Its map: our walls rasterised; its pure pursuit: our centerline, sampled
+    folder.mkdir(parents=True, exist_ok=True)
     image, origin = occupancy([track.left_wall, track.right_wall], MAP_RESOLUTION)
     write_map(folder / "track", image, origin, MAP_RESOLUTION)
     n = math.ceil(track.length / CENTERLINE_DS)
     s = np.linspace(0.0, track.length, n, endpoint=False)
-    line = {"xy": track.pose_at(s)[:, :2], "ds": track.length / n, "start": track.pose_at(0.0)}
+    starts = grid_poses(args) if agents > 1 else track.pose_at(0.0)[None]
+    line = {"xy": track.pose_at(s)[:, :2], "ds": track.length / n, "starts": starts}
     np.savez(folder / "centerline.npz", **line)
+    wheelbase = float(vehicle.wheelbase)
     try:
-        return F1tenthGym(python, installed, folder, control_dt, args, float(vehicle.wheelbase))
+        return F1tenthGym(python, installed, folder, control_dt, args, wheelbase, agents)
     except (OSError, RuntimeError) as e:
         print(f"f1tenth_gym: not run: {e}")
         return None
@@ -370,36 +427,43 @@ def print_env_table(args, vehicle, lidar: LidarSensor) -> None:
             f"a {lidar.beams}-beam scan)"
         )
     runs = {(b, w): [] for w in args.workers for b in args.backends}
-    gym_runs, peer = [], None
+    race_runs = {b: [] for b in args.backends} if args.cars > 1 else {}
+    gym_runs, gym_race_runs, peer, peer_race = [], [], None, None
     with tempfile.TemporaryDirectory() as folder:
         if args.peer == "f1tenth_gym":
             track = tracks([args.env_track])[args.env_track]
-            peer = start_peer(args, track, vehicle, control_dt, Path(folder))
+            peer = start_peer(args, track, vehicle, control_dt, Path(folder, "one"))
+            if peer and race_runs:
+                where = Path(folder, "race")
+                peer_race = start_peer(args, track, vehicle, control_dt, where, args.cars)
         if peer:
             print(scan_check(peer, track, vehicle, lidar))
         for _ in range(args.repeats):
             for b, w in runs:
                 runs[(b, w)].append(bench_env(b, args, w))
-            if peer:
-                r = peer.ask({"steps": args.steps})
-                gym_runs.append((args.steps / r["cpu"], args.steps / r["wall"], r["resets"]))
-        if peer:
-            peer.close()
-    gym_cpu = statistics.median(c for c, _, _ in gym_runs) if gym_runs else None
-    gym_wall = statistics.median(w for _, w, _ in gym_runs) if gym_runs else None
+            for b in race_runs:
+                race_runs[b].append(bench_race(b, args))
+            for driver, out in ((peer, gym_runs), (peer_race, gym_race_runs)):
+                if driver:
+                    r = driver.ask({"steps": args.steps})
+                    out.append((args.steps / r["cpu"], args.steps / r["wall"], r["resets"]))
+        for driver in (peer, peer_race):
+            if driver:
+                driver.close()
+    gym = tuple(statistics.median(x[i] for x in gym_runs) for i in (0, 1)) if gym_runs else None
     head = ["backend", "workers", "cpu st/s", "wall st/s", "wall min-max", "x first"]
     form = "{:32} {:>7} {:>9} {:>9} {:>13} {:>8}" + (" {:>9} {:>10}" if gym_runs else "")
     print(form.format(*head, *(["x f1t cpu", "x f1t wall"] if gym_runs else [])))
 
-    def row(name: str, workers: int, cpu: list, wall: list, base: float) -> None:
+    def row(name: str, workers: int, cpu: list, wall: list, base: float, gym) -> None:
         med, cpu_med = statistics.median(wall), statistics.median(cpu) if cpu else None
         cells = [name, workers, f"{cpu_med:.0f}" if cpu else "-", f"{med:.0f}"]  # workers: no CPU
         cells += [f"{min(wall):.0f}-{max(wall):.0f}", f"{med / base:.2f}"]
-        if gym_runs:
-            cells += [f"{cpu_med / gym_cpu:.2f}" if cpu else "-", f"{med / gym_wall:.2f}"]
+        if gym:
+            cells += [f"{cpu_med / gym[0]:.2f}" if cpu else "-", f"{med / gym[1]:.2f}"]
         print(form.format(*cells))
 
-    first = None
+    first, one_car = None, {}
     for workers in args.workers:
         base = None
         for b in args.backends:
@@ -407,16 +471,36 @@ def print_env_table(args, vehicle, lidar: LidarSensor) -> None:
             wall = [w for _, w in runs[(b, workers)]]
             base = base or statistics.median(wall)
             first = first or base
-            row("make_env sim=" + b, workers, cpu, wall, base)
+            one_car.setdefault(b, statistics.median(wall))
+            row("make_env sim=" + b, workers, cpu, wall, base, gym)
     if gym_runs:
         cpu, wall, resets = zip(*gym_runs, strict=True)
-        row(f"f1tenth_gym {peer.installed['f1tenth_gym'][:7]}", 1, cpu, wall, first)
+        row(f"f1tenth_gym {peer.installed['f1tenth_gym'][:7]}", 1, cpu, wall, first, gym)
         info = peer.info
         print(
             f"f1tenth_gym {peer.installed['f1tenth_gym']} (from {args.f1tenth_gym_source}), gym "
             f"{info['gym']}, numpy {info['numpy']}, numba {info['numba']}, python "
             f"{info['python']}; resets in its runs: {list(resets)}"
         )
+    if not race_runs:
+        return
+    # N cars: "x 1 car" against the same simulator's one-car figure above (wall), "x f1t"
+    # against f1tenth_gym with the same number of cars
+    gym_race = None
+    if gym_race_runs:
+        gym_race = tuple(statistics.median(x[i] for x in gym_race_runs) for i in (0, 1))
+    print(f"\n{args.cars} cars racing (one control step advances every car), same rounds:")
+    head = ["backend", "cars", *head[2:5], "x 1 car", "x f1t cpu", "x f1t wall"]
+    form = "{:32} {:>7} {:>9} {:>9} {:>13} {:>8}" + (" {:>9} {:>10}" if gym_race else "")
+    print(form.format(*head))
+    for b, results in race_runs.items():
+        cpu, wall = zip(*results, strict=True)
+        row(f"make_parallel_env sim={b}", args.cars, cpu, wall, one_car[b], gym_race)
+    if gym_race_runs:
+        cpu, wall, resets = zip(*gym_race_runs, strict=True)
+        name = f"f1tenth_gym num_agents={args.cars}"
+        row(name, args.cars, cpu, wall, gym[1], gym_race)
+        print(f"f1tenth_gym {args.cars} cars: resets in its runs: {list(resets)}")
 
 
 if __name__ == "__main__":

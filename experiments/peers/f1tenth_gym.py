@@ -83,9 +83,12 @@ def f1tenth_gym_python(source: str) -> tuple[Path, dict]:
 class F1tenthGym(Driver):
     """The driver subprocess on one map: its description, then scans and timed runs on request."""
 
-    def __init__(self, python: Path, installed: dict, folder: Path, control_dt, args, wheelbase):
+    def __init__(
+        self, python: Path, installed: dict, folder: Path, control_dt, args, wheelbase, agents=1
+    ):
         self.installed = installed  # f1tenth_gym's commit and the versions beside it
         argv = ["--map", str(folder / "track"), "--centerline", str(folder / "centerline.npz")]
+        argv += ["--agents", str(agents)]
         argv += ["--control-dt", str(control_dt), "--speed", str(args.speed)]
         argv += ["--lookahead", str(args.lookahead), "--wheelbase", str(wheelbase)]
         super().__init__(python, DRIVER, argv)

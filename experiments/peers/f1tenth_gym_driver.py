@@ -1,16 +1,18 @@
 """f1tenth_gym driven by pure pursuit, timed: the peer side of bench_sim.py --env.
 
-Runs inside the isolated f1tenth_gym environment that bench_sim.py creates (it imports f110_gym,
-not f1exp). It makes f1tenth_gym's env, one car, RK4 at --timestep, on the map that bench_sim
-wrote from our track's walls, drives it a little (numba compiles), prints one JSON line
-describing it, then answers each JSON request read from stdin with one JSON line:
+Runs inside the isolated f1tenth_gym environment that bench_sim.py creates (it imports f110_gym, not
+f1exp). It makes f1tenth_gym's env, --agents cars (num_agents), RK4 at --timestep, on the map that
+bench_sim wrote from our track's walls, the cars at the centerline file's start poses, drives it a
+little (numba compiles), prints one JSON line describing it, then answers each JSON request read
+from stdin with one JSON line:
 
 - {"scan": [x, y, yaw]}: {"ranges": [...]}, its scan from that sensor pose without noise;
-- {"steps": N}: {"cpu": s, "wall": s, "resets": k}: a reset at the start pose (untimed), then N
-  control steps, each --control-dt / --timestep env.step calls with the same [steer, speed]
-  (f1tenth_gym steps its physics at --timestep and scans at every one of those steps). The
-  steering comes from bench_sim's pure pursuit of the centerline, computed outside the timing;
-  when env.step says done (a crash), the env resets at the start pose inside the timing.
+- {"steps": N}: {"cpu": s, "wall": s, "resets": k}: a reset at the start poses (untimed), then
+  N control steps, each --control-dt / --timestep env.step calls with the same [steer, speed]
+  per car (f1tenth_gym steps its physics at --timestep and scans every car at every one of
+  those steps). Each car's steering comes from bench_sim's pure pursuit of the centerline,
+  computed outside the timing; when env.step says done (a crash of the ego, car 0, or of a car
+  into it), the env resets at the start poses inside the timing.
   CPU seconds are this process's.
 
 Nothing but those JSON lines goes to stdout.
@@ -31,7 +33,10 @@ import types
 def parse_args() -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--map", required=True, help="the map's YAML path without .yaml (PGM beside)")
-    p.add_argument("--centerline", required=True, help=".npz: xy every ds metres, ds, start")
+    p.add_argument(
+        "--centerline", required=True, help=".npz: xy every ds metres, ds, starts (cars x 3)"
+    )
+    p.add_argument("--agents", type=int, default=1, help="cars (f1tenth_gym's num_agents)")
     p.add_argument("--control-dt", type=float, default=0.04, help="s per control step")
     p.add_argument("--timestep", type=float, default=0.01, help="s, f1tenth_gym's physics step")
     p.add_argument("--speed", type=float, default=4.0, help="m/s, pure-pursuit target")
@@ -52,6 +57,11 @@ class Pursuit:
         self.ahead = round(lookahead / ds)
         self.window = np.arange(-round(1.0 / ds), round(3.0 / ds))  # 1 m back, 3 m ahead
         self.k = 0
+
+    def reset(self, x: float, y: float) -> None:
+        """At a start pose: the nearest sample of the whole centerline."""
+        d = self.xy - (x, y)
+        self.k = int((d * d).sum(axis=1).argmin())
 
     def __call__(self, x: float, y: float, yaw: float) -> float:
         idx = (self.k + self.window) % len(self.xy)
@@ -80,33 +90,43 @@ def main() -> None:
         "f110_gym:f110-v0",
         map=args.map,
         map_ext=".pgm",
-        num_agents=1,
+        num_agents=args.agents,
         timestep=args.timestep,
         integrator=Integrator.RK4,
         disable_env_checker=True,
     )
     line = np.load(args.centerline)
-    start = line["start"][None, :]
-    pursuit = Pursuit(line["xy"], float(line["ds"]), args.lookahead, args.wheelbase)
+    starts = line["starts"][: args.agents]
+    if len(starts) != args.agents:
+        raise SystemExit(f"--agents {args.agents}: {args.centerline} has {len(starts)} starts")
+    cars = [
+        Pursuit(line["xy"], float(line["ds"]), args.lookahead, args.wheelbase)
+        for _ in range(args.agents)
+    ]
     substeps = round(args.control_dt / args.timestep)
 
+    def start():
+        for car, (x, y, _) in zip(cars, starts, strict=True):
+            car.reset(x, y)
+        return env.reset(poses=starts)[0]
+
     def run(steps: int) -> dict:
-        obs, *_ = env.reset(poses=start)
-        pursuit.k, cpu, wall, resets = 0, 0.0, 0.0, 0
+        obs, cpu, wall, resets = start(), 0.0, 0.0, 0
         for _ in range(steps):
-            steer = pursuit(obs["poses_x"][0], obs["poses_y"][0], obs["poses_theta"][0])
-            action = np.array([[steer, args.speed]])
+            poses = zip(obs["poses_x"], obs["poses_y"], obs["poses_theta"], strict=True)
+            steers = [car(*pose) for car, pose in zip(cars, poses, strict=True)]
+            action = np.array([[steer, args.speed] for steer in steers])
             c, w = time.process_time(), time.perf_counter()
             for _ in range(substeps):
                 obs, _, done, _ = env.step(action)
                 if done:
-                    obs, *_ = env.reset(poses=start)
+                    obs, *_ = env.reset(poses=starts)
                     resets += 1
                     break
             cpu += time.process_time() - c
             wall += time.perf_counter() - w
             if done:
-                pursuit.k = 0
+                start()
         return {"cpu": cpu, "wall": wall, "resets": resets}
 
     def reply(obj: dict) -> None:

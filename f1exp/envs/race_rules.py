@@ -78,14 +78,14 @@ def race_order(progress: list[float]) -> list[int]:
     return position
 
 
-def order_matrix(progress) -> np.ndarray:
-    """ahead[i, j]: car i is ahead of car j (more progress; a tie goes to the lower slot)."""
-    p = np.asarray(progress, dtype=np.float64)
-    k = np.arange(len(p))
-    return (p[:, None] > p[None, :]) | ((p[:, None] == p[None, :]) & (k[:, None] < k[None, :]))
+def order_matrix(progress) -> list[list[bool]]:
+    """ahead[i][j]: car i is ahead of car j (more progress; a tie goes to the lower slot).
+    Lists, not an array: `passes` reads and flips single entries every step."""
+    p = [float(v) for v in progress]
+    return [[p[i] > p[j] or (p[i] == p[j] and i < j) for j in range(len(p))] for i in range(len(p))]
 
 
-def passes(ahead: np.ndarray, progress, racing, margin: float) -> list[tuple[int, int]]:
+def passes(ahead: list[list[bool]], progress, racing, margin: float) -> list[tuple[int, int]]:
     """The overtakes (by, on) since `ahead` was last updated, which it is: between two cars both
     racing, the one behind leading by more than `margin` (progress' unit). The margin keeps two
     cars side by side, whose centreline projections swap back and forth, from counting as many
@@ -93,10 +93,10 @@ def passes(ahead: np.ndarray, progress, racing, margin: float) -> list[tuple[int
     made = []
     for i in range(len(progress)):
         for j in range(len(progress)):
-            if i == j or not (ahead[i, j] and racing[i] and racing[j]):
+            if i == j or not (ahead[i][j] and racing[i] and racing[j]):
                 continue
             if progress[j] - progress[i] > margin:  # j, behind i, now leads it by the margin
-                ahead[i, j], ahead[j, i] = False, True
+                ahead[i][j], ahead[j][i] = False, True
                 made.append((j, i))
     return made
 
@@ -119,13 +119,13 @@ class RaceTracker:
         self.reset([0.0] * cars)
 
     def reset(self, distance) -> None:
-        self.distance = np.asarray(distance, dtype=np.float64).copy()
+        self.distance = [float(d) for d in distance]
         self.ahead = order_matrix(self.distance)
 
     def step(self, distance, racing) -> list[tuple[float, int]]:
         """(m gained on the car ahead, passes made - suffered) per car; `racing`: per car,
         whether it was still in the race at the step."""
-        before, now = self.distance, np.asarray(distance, dtype=np.float64).copy()
+        before, now = self.distance, [float(d) for d in distance]
         gained = []
         for k in range(self.cars):
             j = car_ahead(before, k, racing)

@@ -43,13 +43,23 @@ class Contact:
 
 def footprint_corners(footprint: Footprint, poses: np.ndarray) -> np.ndarray:
     """World corners (cars, 4, 2), counter-clockwise, of the footprints at base_link poses."""
-    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
-    hl, hw, ahead = 0.5 * footprint.length, 0.5 * footprint.width, footprint.center_offset
-    local = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]]) + [ahead, 0.0]
-    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
-    x = poses[:, :1] + c * local[:, 0] - s * local[:, 1]
-    y = poses[:, 1:2] + s * local[:, 0] + c * local[:, 1]
-    return np.stack([x, y], axis=-1)
+    poses = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 3)
+    hl, hw = 0.5 * footprint.length, 0.5 * footprint.width
+    return _corners(poses, hl, hw, footprint.center_offset)
+
+
+@numba.njit(cache=True)
+def _corners(poses, hl, hw, ahead):
+    """(compiled: numpy's per-call cost on a few cars is ten times the arithmetic)"""
+    out = np.empty((poses.shape[0], 4, 2))
+    local = ((-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw))
+    for i in range(poses.shape[0]):
+        c, s = math.cos(poses[i, 2]), math.sin(poses[i, 2])
+        for k in range(4):
+            lx, ly = local[k][0] + ahead, local[k][1]
+            out[i, k, 0] = poses[i, 0] + c * lx - s * ly
+            out[i, k, 1] = poses[i, 1] + s * lx + c * ly
+    return out
 
 
 def rectangles_touch(a: np.ndarray, b: np.ndarray) -> bool:
@@ -81,61 +91,93 @@ def car_contacts(
     (velocity taken along the heading), each with its fault; `corners`: the footprints at the
     poses, if the caller has them."""
     poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
-    corners = footprint_corners(footprint, poses) if corners is None else corners
-    centres = corners.mean(axis=1)
-    velocity = np.asarray(speeds, dtype=np.float64)[:, None] * np.column_stack(
-        [np.cos(poses[:, 2]), np.sin(poses[:, 2])]
-    )
+    ahead = footprint.center_offset
+    heading = [(math.cos(yaw), math.sin(yaw)) for yaw in poses[:, 2].tolist()]
+    centres = [
+        (x + ahead * c, y + ahead * s)
+        for (x, y), (c, s) in zip(poses[:, :2].tolist(), heading, strict=True)
+    ]
     # Footprints farther apart than two circumradii cannot touch: most pairs, most steps.
     reach = math.hypot(footprint.length, footprint.width)
-    found: list[list[Contact]] = [[] for _ in poses]
-    for i in range(len(poses)):
-        for j in range(i + 1, len(poses)):
+    found: list[list[Contact]] = [[] for _ in centres]
+    for i in range(len(centres)):
+        for j in range(i + 1, len(centres)):
             if math.dist(centres[i], centres[j]) > reach:
                 continue
+            corners = footprint_corners(footprint, poses) if corners is None else corners
             if rectangles_touch(corners[i], corners[j]):
-                fault_i = drives_into(centres[i], velocity[i], centres[j], fault_speed)
-                fault_j = drives_into(centres[j], velocity[j], centres[i], fault_speed)
+                v_i, v_j = (speeds[i] * np.array(heading[i]), speeds[j] * np.array(heading[j]))
+                fault_i = drives_into(np.array(centres[i]), v_i, np.array(centres[j]), fault_speed)
+                fault_j = drives_into(np.array(centres[j]), v_j, np.array(centres[i]), fault_speed)
                 found[i].append(Contact("car", j, fault_i))
                 found[j].append(Contact("car", i, fault_j))
     return found
 
 
 def lower_to_rectangles(
-    ranges: np.ndarray, lidar, pose, corners: np.ndarray, angles: np.ndarray | None = None
+    ranges: np.ndarray,
+    lidar,
+    pose,
+    corners: np.ndarray,
+    angles: np.ndarray | None = None,
+    skip: int = -1,
 ) -> np.ndarray:
     """`ranges` (m, one per beam of `lidar` from the sensor at base_link pose [x, y, yaw])
-    lowered in place to each beam's nearest hit on the rectangles `corners` (k, 4, 2)."""
+    lowered in place to each beam's nearest hit on the rectangles `corners` (k, 4, 2), but
+    rectangle `skip` (the scanning car's own, when `corners` holds every car's)."""
     if len(corners) == 0:
         return ranges
     x, y, yaw = (float(v) for v in pose)
     angles = lidar.angles() if angles is None else angles
     px, py = x + lidar.offset * math.cos(yaw), y + lidar.offset * math.sin(yaw)
-    _lower(ranges, np.cos(angles + yaw), np.sin(angles + yaw), px, py,
-           np.ascontiguousarray(corners, dtype=np.float64))  # fmt: skip
+    _lower(ranges, angles, yaw, px, py, np.ascontiguousarray(corners, dtype=np.float64), skip)
     return ranges
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _lower(out, dx, dy, px, py, corners):
-    """Each beam (px, py) + t (dx, dy), t > 0, against each edge a + w (b - a), 0 <= w <= 1."""
+def _lower(out, angles, yaw, px, py, corners, skip):
+    """Each beam (px, py) + t (cos, sin)(angle + yaw), t > 0, against each edge a + w (b - a),
+    0 <= w <= 1. Only the beams whose angle falls in the rectangle's angular extent seen from
+    the sensor are tested (the beams are evenly spaced: an index window), a few dozen of the
+    1080 for a car ahead."""
+    n = out.shape[0]
+    a0, inc = angles[0], (angles[n - 1] - angles[0]) / (n - 1)
+    reach = out.max()
     for r in range(corners.shape[0]):
+        if r == skip:
+            continue
         # Skip a rectangle beyond every beam's current reach (its bounding circle).
         cx = 0.25 * (corners[r, 0, 0] + corners[r, 1, 0] + corners[r, 2, 0] + corners[r, 3, 0])
         cy = 0.25 * (corners[r, 0, 1] + corners[r, 1, 1] + corners[r, 2, 1] + corners[r, 3, 1])
         radius = math.hypot(corners[r, 0, 0] - cx, corners[r, 0, 1] - cy)
-        if math.hypot(cx - px, cy - py) - radius >= out.max():
+        distance = math.hypot(cx - px, cy - py)
+        if distance - radius >= reach:
             continue
-        for k in range(4):
-            ax, ay = corners[r, k, 0] - px, corners[r, k, 1] - py
-            ex = corners[r, (k + 1) % 4, 0] - corners[r, k, 0]
-            ey = corners[r, (k + 1) % 4, 1] - corners[r, k, 1]
-            a_cross_e = ax * ey - ay * ex
-            for i in range(out.shape[0]):
-                d_cross_e = dx[i] * ey - dy[i] * ex
-                if d_cross_e == 0.0:
-                    continue  # along the edge: the neighbouring edges meet the beam
-                t = a_cross_e / d_cross_e
-                w = (ax * dy[i] - ay * dx[i]) / d_cross_e
-                if 0.0 < t < out[i] and 0.0 <= w <= 1.0:
-                    out[i] = t
+        # The corners' bearings about the centre's (sensor frame, wrapped): the extent is
+        # under pi wide from outside the rectangle; from inside its circle, every beam.
+        centre, lo, hi, turns = 0.0, -math.pi, math.pi, 0
+        if distance > radius:
+            centre = math.atan2(cy - py, cx - px) - yaw
+            centre = (centre + math.pi) % (2.0 * math.pi) - math.pi
+            lo, hi, turns = 0.0, 0.0, 1  # the extent may lie a turn either way
+            for k in range(4):
+                d = math.atan2(corners[r, k, 1] - py, corners[r, k, 0] - px) - yaw - centre
+                d = (d + math.pi) % (2.0 * math.pi) - math.pi
+                lo, hi = min(lo, d), max(hi, d)
+        for m in range(-turns, turns + 1):
+            shift = 2.0 * math.pi * m
+            i0 = max(0, int(math.floor((centre + shift + lo - a0) / inc)))
+            i1 = min(n - 1, int(math.ceil((centre + shift + hi - a0) / inc)))
+            for i in range(i0, i1 + 1):
+                dx, dy = math.cos(angles[i] + yaw), math.sin(angles[i] + yaw)
+                for k in range(4):
+                    ax, ay = corners[r, k, 0] - px, corners[r, k, 1] - py
+                    ex = corners[r, (k + 1) % 4, 0] - corners[r, k, 0]
+                    ey = corners[r, (k + 1) % 4, 1] - corners[r, k, 1]
+                    d_cross_e = dx * ey - dy * ex
+                    if d_cross_e == 0.0:
+                        continue  # along the edge: the neighbouring edges meet the beam
+                    t = (ax * ey - ay * ex) / d_cross_e
+                    w = (ax * dy - ay * dx) / d_cross_e
+                    if 0.0 < t < out[i] and 0.0 <= w <= 1.0:
+                        out[i] = t

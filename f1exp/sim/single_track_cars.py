@@ -53,9 +53,8 @@ class SingleTrackCars(Fleet):
         return states
 
     def scan(self, car: int) -> np.ndarray:
-        ranges = self.cars[car].scan()
-        others = np.delete(self._corners, car, axis=0)
-        return lower_to_rectangles(ranges, self.lidar, self.cars[car].pose, others, self._angles)
+        ranges, pose = self.cars[car].scan(), self.cars[car].pose
+        return lower_to_rectangles(ranges, self.lidar, pose, self._corners, self._angles, car)
 
     def state(self, car: int) -> CarState:
         return self.cars[car].state

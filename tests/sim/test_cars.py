@@ -101,3 +101,42 @@ def test_a_beam_keeps_a_nearer_wall_hit_and_misses_a_car_behind_the_sensor():
     ranges = np.full(LIDAR.beams, LIDAR.max_range)
     lower_to_rectangles(ranges, LIDAR, (0.0, 0.0, 0.0), corners(-3.0, 0.0, 0.0)[None])
     assert (ranges == LIDAR.max_range).all()  # the 180-degree scan sees nothing behind
+
+
+def every_beam_every_edge(ranges, lidar, pose, boxes):
+    """The plain reference: each beam against each edge of each box, nearest hit kept."""
+    x, y, yaw = pose
+    p = np.array([x + lidar.offset * math.cos(yaw), y + lidar.offset * math.sin(yaw)])
+    d = np.column_stack([np.cos(lidar.angles() + yaw), np.sin(lidar.angles() + yaw)])
+    out = ranges.copy()
+    for box in boxes:
+        for k in range(4):
+            a, e = box[k] - p, box[(k + 1) % 4] - box[k]
+            den = d[:, 0] * e[1] - d[:, 1] * e[0]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (a[0] * e[1] - a[1] * e[0]) / den
+                w = (a[0] * d[:, 1] - a[1] * d[:, 0]) / den
+            hit = (den != 0) & (t > 0) & (w >= 0) & (w <= 1)
+            out[hit] = np.minimum(out[hit], t[hit])
+    return out
+
+
+def test_the_beam_window_misses_no_hit_of_the_full_loop():
+    # 1080 beams over 4.7 rad (conf/env/default.yaml); boxes anywhere around the sensor, some
+    # straddling it (the sensor inside a box's circle: every beam is tried) or behind it.
+    lidar = LidarSensor(beams=1080, fov=4.7, max_range=30.0, min_range=0.06, noise_std=0.0,
+                        offset=0.275)  # fmt: skip
+    rng = np.random.default_rng(7)
+    for trial in range(200):
+        pose = rng.uniform([-1, -1, -math.pi], [1, 1, math.pi])
+        poses = np.column_stack([rng.uniform(-4, 4, (3, 2)), rng.uniform(-math.pi, math.pi, 3)])
+        if trial % 4 == 0:
+            poses[0, :2] = pose[:2] + rng.uniform(-0.4, 0.4, 2)
+        boxes = footprint_corners(BODY, poses)
+        walls = lidar.max_range * rng.uniform(0.1, 1.0, lidar.beams)
+        got = lower_to_rectangles(walls.copy(), lidar, pose, boxes)
+        np.testing.assert_allclose(got, every_beam_every_edge(walls, lidar, pose, boxes), atol=1e-9)
+        # `skip` leaves one box out, as a car's scan leaves its own body
+        got = lower_to_rectangles(walls.copy(), lidar, pose, boxes, skip=1)
+        want = every_beam_every_edge(walls, lidar, pose, boxes[[0, 2]])
+        np.testing.assert_allclose(got, want, atol=1e-9)
