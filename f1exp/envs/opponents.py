@@ -23,6 +23,7 @@ import gymnasium as gym
 from omegaconf import ListConfig
 
 from f1exp.envs.multi_car import MultiCarEnv
+from f1exp.sim.render import car_color
 
 LEARNER = "car_0"
 LEARNER_STARTS = ("pole", "back")  # race.learner_start: the learner's grid slot
@@ -96,7 +97,12 @@ class OpponentsEnv(gym.Env):
         )
 
     def render(self):
-        return self.learner.render()
+        """The learner's frame with the opponents in their race colours (car k: car_color(k)),
+        those out of the race where they stopped."""
+        others = [
+            (self.race.fleet.state(k).pose, car_color(k)) for k in range(1, len(self.pools) + 1)
+        ]
+        return self.learner.render(others=others)
 
     def close(self) -> None:
         self.race.close()

@@ -282,8 +282,9 @@ class RaceEnv(gym.Env):
         info["reward_terms"] = parts
         return self._observe(state, scan), reward, terminated, truncated, info
 
-    def render(self):
-        """rgb_array: the frame of evaluation videos (f1exp.sim.frames), (H, W, 3) uint8."""
+    def render(self, others=()):
+        """rgb_array: the frame of evaluation videos (f1exp.sim.frames), (H, W, 3) uint8;
+        `others`: (pose, colour) of the other cars on the track (OpponentsEnv's)."""
         if self.render_mode != "rgb_array":
             return None
         if self.footprint is None:
@@ -298,6 +299,7 @@ class RaceEnv(gym.Env):
             scan=self._last_scan,
             lidar=self.lidar,
             lines=text,
+            others=others,
         )
 
     def close(self) -> None:

@@ -96,10 +96,12 @@ class FrameDrawer:
         scan=None,
         lidar=None,
         lines=(),
+        others=(),
     ) -> np.ndarray:
         """(height, width, 3) uint8: the car at `pose` [x, y, yaw] drawn as `footprint`, the
         path `trajectory` (a list of (x, y) that grows by the step: pass the same list for
-        the whole episode), the hits of `scan` (m, measured by `lidar`) and `lines` of text."""
+        the whole episode), the hits of `scan` (m, measured by `lidar`), `lines` of text and
+        the other cars on the track, `others`: (pose, colour) pairs, the same footprint."""
         if track is not self._track:
             self._track, self._road = track, self._rasterise(track)
             self._trail_of = None
@@ -110,6 +112,8 @@ class FrameDrawer:
         img, to_px = self._window(pose)
         if scan is not None and lidar is not None:
             self._draw_lidar(img, to_px, pose, np.asarray(scan, dtype=np.float64), lidar)
+        for other, color in others:
+            _fill_box(img, to_px(footprint.corners(np.asarray(other, np.float64))), color)
         corners = to_px(footprint.corners(pose))
         _fill_box(img, corners, CAR)
         if lines:

@@ -107,3 +107,20 @@ def test_a_checkpoint_opponent_drives_under_its_contract():
         assert env.race.seats[1].laps.distance > 1.0  # it drove off
     finally:
         env.close()
+
+
+def test_the_video_frame_shows_the_opponent_in_its_race_colour():
+    from f1exp.sim.render import CAR, car_color
+
+    env = f1exp.make_env("track=oval", "sim=single_track", OPPONENT, "eval.video_view=track",
+                         render_mode="rgb_array")  # fmt: skip
+    try:
+        env.reset(seed=0)
+        img = env.render()
+        colours = {tuple(c) for c in img.reshape(-1, 3)}
+        assert CAR in colours and car_color(1) in colours  # the learner red, car 1 blue
+        # one car's box covers about as many pixels as the other's
+        count = [int(np.all(img == c, axis=-1).sum()) for c in (CAR, car_color(1))]
+        assert min(count) > 0.5 * max(count)
+    finally:
+        env.close()
