@@ -41,7 +41,7 @@ from pettingzoo import ParallelEnv
 
 from f1exp.envs.race_env import RaceEnv
 from f1exp.envs.race_rules import RaceRules, RaceTracker, race_order
-from f1exp.envs.rewards import RaceStep
+from f1exp.envs.rewards import ContactPenalty, RaceStep
 from f1exp.sim.fleet import Fleet
 
 RESET_OPTIONS = ("poses",)
@@ -230,6 +230,14 @@ def build_parallel_env(cfg, render_mode: str | None = None, car_envs=None) -> Mu
         car.env = env
         kwargs.append(race_env_kwargs(car, render_mode, track=track))
     first = kwargs[0]
+    if rules.contact == "penalty" and any(
+        isinstance(term, ContactPenalty) for term in first["reward"].terms.values()
+    ):
+        raise ValueError(
+            "race.contact=penalty and the reward's ContactPenalty term would both charge a "
+            "contact at fault: set race.contact=none (the reward prices it) or turn the term "
+            "off (reward.terms.contact=null)"
+        )
     new_fleet = partial(build_fleet, cfg.sim, vehicle=first["vehicle"], lidar=first["lidar"],
                         cars=rules.cars, fault_speed=rules.fault_speed)  # fmt: skip
     fleet = new_fleet(track=track)

@@ -138,6 +138,14 @@ def test_reward_race_pays_an_overtake_to_the_car_that_passed():
     assert infos["car_1"]["position"] == 1
 
 
+def test_contact_is_charged_once_penalty_rule_and_reward_term_refused_together():
+    with pytest.raises(ValueError, match=r"race.contact=penalty and the reward's ContactPenalty"):
+        f1exp.make_parallel_env(*FAST, "reward=race", "race.contact=penalty")
+    for ok in (("reward=race", "race.contact=none"), ("reward=race", "race.contact=penalty",
+                                                      "reward.terms.contact=null")):  # fmt: skip
+        f1exp.make_parallel_env(*FAST, *ok).close()
+
+
 def test_cars_may_drive_under_their_own_contract_on_one_lidar():
     from f1exp.config import compose
     from f1exp.envs.multi_car import build_parallel_env
