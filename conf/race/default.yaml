@@ -3,7 +3,8 @@
 cars: 2                # cars on the track, car_0 on pole
 # What a car-car contact does to the car at fault (the one whose velocity points into the
 # other: the rear car of a rear-end hit, both head on): end (its race ends, terminated),
-# penalty (contact_penalty off its reward for every step in contact), none (reported only).
+# penalty (contact_penalty off its reward for every step in contact; not beside reward=race's
+# contact term, which prices it too: refused), none (reported only).
 # Wall contacts follow env.terminate_on_collision and the reward's collision term, as for one car.
 contact: end
 contact_penalty: 1.0   # reward per step of contact at fault (contact=penalty)
