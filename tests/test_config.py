@@ -22,7 +22,7 @@ EXTRA = {
 NEEDS_SHARED = {("track", "csv"), ("track", "circuit")}
 # Hand-written drivers: built from their config alone (learned agents need a checkpoint: their
 # learner is built instead).
-DRIVERS = ("ftg", "ftg_traffic", "wall_follow", "pure_pursuit")
+DRIVERS = ("ftg", "ftg_traffic", "wall_follow", "pure_pursuit", "pure_pursuit_traffic")
 # Nested groups merged into their parent's node are overridden with their package.
 OVERRIDE = {"track/geometry": "track/geometry@track"}
 

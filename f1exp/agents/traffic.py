@@ -19,7 +19,8 @@ from f1exp.agents.policy import Policy, PolicyContext
 
 
 class GiveWay(Policy):
-    """conf/agent/ftg_traffic.yaml: `driver` is the wrapped driver's `_partial_` node."""
+    """conf/agent/ftg_traffic.yaml, pure_pursuit_traffic.yaml: `driver` is the wrapped driver's
+    `_partial_` node."""
 
     def __init__(
         self,
@@ -56,6 +57,12 @@ class GiveWay(Policy):
 
     def reset(self) -> None:
         self.driver.reset()
+
+    def seed(self, seed: int) -> None:
+        self.driver.seed(seed)
+
+    def use_track(self, track) -> None:  # a path follower follows the new track
+        self.driver.use_track(track)
 
     def prepare(self) -> None:
         self.driver.prepare()

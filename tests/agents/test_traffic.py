@@ -1,11 +1,13 @@
-"""GiveWay (agent=ftg_traffic) behind a slower car: follows where the road is too narrow to pass,
-passes where it is wide, and never runs into it; plain follow-the-gap does run into it."""
+"""GiveWay (agent=ftg_traffic, pure_pursuit_traffic) behind a slower car: follows where the road
+is too narrow to pass, passes where it is wide (pure pursuit on its line, past a car beside it),
+and never runs into it; plain follow-the-gap and pure pursuit do run into it."""
 
 import pytest
 from omegaconf import OmegaConf
 
 import f1exp
 from f1exp.agents.build import make_policy, policy_context
+from f1exp.agents.policy import with_pose
 from f1exp.config import compose
 
 RACE = ("sim=single_track", "track=oval", "env.lidar.noise_std=0", "race.contact=none")
@@ -22,22 +24,31 @@ def race(agent, road, steps=300):
     ftg = compose([*overrides, "agent=ftg"]).agent.policy
     slow = make_policy(OmegaConf.merge(ftg, {"speed_max": 1.2, "speed_min": 1.0}), context)
     track = env.track
-    obs, _ = env.reset(seed=0, options={"poses": [track.pose_at(1.0), track.pose_at(5.0)]})
+    obs, infos = env.reset(seed=0, options={"poses": [track.pose_at(1.0), track.pose_at(5.0)]})
     touching = 0
     for _ in range(steps):
-        obs, _, _, _, infos = env.step(
-            {"car_0": fast.act(obs["car_0"]), "car_1": slow.act(obs["car_1"])}
-        )
+        own = with_pose(fast, obs["car_0"], infos["car_0"]["pose"])  # pure pursuit's pose
+        obs, _, _, _, infos = env.step({"car_0": fast.act(own), "car_1": slow.act(obs["car_1"])})
         assert env.agents == ["car_0", "car_1"]  # nobody leaves the road
         touching += any(c["cause"] == "car" for c in infos["car_0"]["contacts"])
     return touching, infos["car_0"]["position"]
 
 
-def test_plain_follow_the_gap_runs_into_a_slower_car_it_cannot_pass():
-    touching, _ = race("ftg", NARROW)
+@pytest.mark.parametrize("agent", ["ftg", "pure_pursuit"])
+def test_plain_drivers_run_into_a_slower_car_they_cannot_pass(agent):
+    touching, _ = race(agent, NARROW)
     assert touching > 0
 
 
-@pytest.mark.parametrize(("road", "position"), [(NARROW, 2), (WIDE, 1)])
-def test_give_way_follows_or_passes_without_contact(road, position):
-    assert race("ftg_traffic", road) == (0, position)
+@pytest.mark.parametrize(
+    ("agent", "road", "position"),
+    [
+        ("ftg_traffic", NARROW, 2),
+        ("ftg_traffic", WIDE, 1),
+        ("pure_pursuit_traffic", NARROW, 2),
+        # the slow FTG car keeps off the wide road's centerline: pure pursuit passes on its line
+        ("pure_pursuit_traffic", WIDE, 1),
+    ],
+)
+def test_give_way_follows_or_passes_without_contact(agent, road, position):
+    assert race(agent, road) == (0, position)
