@@ -1,4 +1,5 @@
-"""The generalist shipped in experiments/results/generalist/ loads and drives as the README says."""
+"""The DreamerV3 weights shipped in experiments/results/ (the generalist, its head-to-head
+fine-tune, both under the generalist's contract) load and drive as the README says."""
 
 from pathlib import Path
 
@@ -9,16 +10,19 @@ import f1exp
 from f1exp.agents.build import build_policy
 from f1exp.config import REPO_ROOT, compose
 
-AGENT = Path(REPO_ROOT) / "experiments" / "results" / "generalist" / "agent.pt"
+RESULTS = Path(REPO_ROOT) / "experiments" / "results"
+SHIPPED = [RESULTS / "generalist" / "agent.pt", RESULTS / "head_to_head" / "agent.pt"]
 
 
-@pytest.mark.skipif(not AGENT.is_file(), reason="no shipped generalist in this checkout")
-def test_the_shipped_generalist_is_weights_only_and_drives_a_lap_start():
+@pytest.mark.parametrize("agent", SHIPPED, ids=lambda p: p.parent.name)
+def test_the_shipped_weights_are_weights_only_and_drive_a_lap_start(agent):
     import torch
 
-    payload = torch.load(AGENT, weights_only=True)
+    if not agent.is_file():
+        pytest.skip(f"{agent} is not in this checkout")
+    payload = torch.load(agent, weights_only=True)
     assert "optimizer" not in payload["agent"] and "replay" not in payload
-    overrides = ["experiments=generalist", "agent=dreamer", f"checkpoint={AGENT}",
+    overrides = ["experiments=generalist", "agent=dreamer", f"checkpoint={agent}",
                  "randomize=none", "track=oval", "env.lidar.noise_std=0.0"]  # fmt: skip
     cfg = compose(overrides)
     env = f1exp.make_env(*overrides[:1], *overrides[3:])
