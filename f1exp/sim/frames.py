@@ -122,8 +122,8 @@ class FrameDrawer:
 
     def cars_frame(self, track, poses, footprint, colors, follow: int = 0, lines=()) -> np.ndarray:
         """(height, width, 3) uint8: several cars, car k at poses[k] in colors[k], no paths and
-        no LiDAR; the follow view centred on car `follow` (a race's leader). The one-car
-        `frame` is left as it is: a race is drawn by this one alone."""
+        no LiDAR; the follow view centred on car `follow` (a race's leader): f1exp-race's
+        videos. `frame` draws one car's view (its path and LiDAR), other cars as boxes."""
         if track is not self._track:
             self._track, self._road = track, self._rasterise(track)
         self._trail_of = None  # a later `frame` starts its path on a fresh copy of the road
