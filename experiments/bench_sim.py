@@ -328,6 +328,8 @@ def main() -> None:
         help="git+URL@ref, or a local git directory or checkout PATH[@ref] (ref: branch or tag)",
     )
     args = parser.parse_args()
+    if args.cars > 1 and 1 not in args.workers:
+        parser.error("--cars compares with one car in one process: --workers must include 1")
     if args.env_track == "spielberg" and not SPIELBERG.is_file():
         print(f"note: --env runs on the oval: {SPIELBERG} is absent (GPL data, not in the repo)")
         args.env_track = "oval"
@@ -471,7 +473,8 @@ def print_env_table(args, vehicle, lidar: LidarSensor) -> None:
             wall = [w for _, w in runs[(b, workers)]]
             base = base or statistics.median(wall)
             first = first or base
-            one_car.setdefault(b, statistics.median(wall))
+            if workers == 1:  # the race's baseline: one car, one process
+                one_car[b] = statistics.median(wall)
             row("make_env sim=" + b, workers, cpu, wall, base, gym)
     if gym_runs:
         cpu, wall, resets = zip(*gym_runs, strict=True)
