@@ -11,7 +11,7 @@
 - finish: a car's `laps`-th crossing of the line, at the crossing's interpolated time;
 - out: a car whose episode the env ended before it finished, with the reason
   (collision: a wall; car_contact: at fault in a car-car contact, race.contact=end;
-  wrong_way);
+  wrong_way) and the time it happened;
 - contacts: each onset of a contact (a wall, or car j), with its cause and fault, counted
   in the car's own record while it races (a contact lasting several steps counts once); the
   race's car-car contacts (`collisions`) once each, while either car races.
@@ -44,6 +44,8 @@ class CarResult:
     laps: int  # completed laps
     progress: float  # laps driven, fractional
     race_time: float | None  # s from the start to its finish (None: did not finish)
+    out_time: float | None  # s from the start to the step that ended its race unfinished
+    # (a crash, a contact at fault, wrong way; None: finished, or running at the race's end)
     gap: float | None  # s behind the winner at the line (None: did not finish)
     overtakes: int  # passes it made
     overtaken: int  # passes made on it
@@ -85,6 +87,7 @@ class Standings:
         self.lap = [0] * cars
         self.finish: list[float | None] = [None] * cars
         self.out: list[str | None] = [None] * cars
+        self.out_time: list[float | None] = [None] * cars
         self.overtakes: list[Overtake] = []
         self.contacts = [{"wall": 0, "car": 0, "car_at_fault": 0} for _ in range(cars)]
         self._touching: list[set] = [set() for _ in range(cars)]
@@ -116,6 +119,7 @@ class Standings:
         for k, reason in ended.items():
             if self.finish[k] is None and self.out[k] is None:
                 self.out[k] = "car_contact" if reason is None else str(reason)
+                self.out_time[k] = float(time)
 
     def _record(self, k: int, info: dict) -> None:
         self.progress[k] = float(info["total_progress"])
@@ -199,6 +203,7 @@ class Standings:
                     laps=min(self.lap[k], self.laps) if t is not None else self.lap[k],
                     progress=float(self.progress[k]),
                     race_time=t,
+                    out_time=self.out_time[k],
                     gap=None if t is None else t - winner,
                     overtakes=sum(o.by == k for o in self.overtakes),
                     overtaken=sum(o.on == k for o in self.overtakes),

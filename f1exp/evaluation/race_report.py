@@ -19,6 +19,7 @@ COLUMNS = (
     "result",
     "laps",
     "race_time",
+    "out_time",
     "gap",
     "overtakes",
     "overtaken",

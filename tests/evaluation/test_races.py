@@ -50,11 +50,12 @@ def test_passing_a_car_that_is_out_is_no_overtake_and_contacts_count_once():
     hit = [{"cause": "car", "other": 1, "at_fault": False}]
     s.step(0.1, {0: info(0.0, contacts=hit), 1: info(-0.01)}, {0: None})  # car 0 out: contact
     s.step(0.2, {1: info(0.05)}, {})
-    assert s.overtakes == [] and s.out == ["car_contact", None]
+    assert s.overtakes == [] and s.out == ["car_contact", None] and s.out_time == [0.1, None]
     assert s.contacts[0] == {"wall": 0, "car": 1, "car_at_fault": 0}
     assert s.collisions == [(0.1, 0, 1)]  # once for the race, though car 1 saw no contact
     results = s.results(["a", "b"], [1, 2], "time_limit")
     assert [(r.position, r.result) for r in results] == [(2, "car_contact"), (1, "time_limit")]
+    assert [r.out_time for r in results] == [0.1, None]  # car 1 ran to the race's end
 
 
 class Fixed(Policy):
@@ -128,7 +129,7 @@ def test_the_tables_columns(tmp_path):
     race = RaceResult("oval", 0, 1, "time_limit", 1.0, s.results(["a", "b"], [1, 2], "time_limit"))
     rows = race_rows([race])
     assert COLUMNS == ("circuit", "seed", "position", "driver", "grid", "result", "laps",
-                       "race_time", "gap", "overtakes", "overtaken", "wall_contacts",
+                       "race_time", "out_time", "gap", "overtakes", "overtaken", "wall_contacts",
                        "car_contacts", "car_contacts_at_fault")  # fmt: skip
     assert [tuple(r) for r in rows] == [COLUMNS, COLUMNS]
     text = markdown([race], ["a", "b"], "t")
