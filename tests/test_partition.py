@@ -21,7 +21,7 @@ class Items:
 found = {}
 for expr in (None, "integration", "slow", ""):
     items = Items()
-    args = ["--collect-only", "-q", "-p", "no:cacheprovider", "--assert=plain"]
+    args = ["--collect-only", "-q", "-p", "no:cacheprovider", "--assert=plain", "-n", "0"]
     code = pytest.main(args + ([] if expr is None else ["-m", expr]), plugins=[items])
     assert code in (0, 5), f"collecting -m {expr!r} exited {code}"  # 5: nothing selected
     found[str(expr)] = items.ids

@@ -91,6 +91,15 @@ def loopback_files(tmp_path_factory):
     return loopback_env(tmp_path_factory.mktemp("loopback"))
 
 
+def own_domain_id() -> int:
+    """A random DDS domain in 1..200 that no other pytest-xdist worker can draw, the next one up
+    included (the isolation test listens there): worker k of n draws from the domains
+    2k + 1 + 2n * i, so DDS tests running side by side never meet."""
+    worker = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0").removeprefix("gw"))
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    return random.SystemRandom().choice(range(1 + 2 * worker, 200, 2 * workers))
+
+
 @pytest.fixture
 def dds_env(monkeypatch, loopback_files):
     """A DDS test's environment: loopback only (both vendors), a domain of its own."""
@@ -98,7 +107,7 @@ def dds_env(monkeypatch, loopback_files):
     env = dict(os.environ)
     env.update(
         loopback_files,
-        ROS_DOMAIN_ID=str(random.SystemRandom().randint(1, 200)),
+        ROS_DOMAIN_ID=str(own_domain_id()),
         F1EXP_ROOT=str(REPO),
         OMP_NUM_THREADS="1",
         PYTHONUNBUFFERED="1",
