@@ -58,6 +58,8 @@ class MultiCarEnv(ParallelEnv):
         self.new_track, self.new_fleet = new_track, new_fleet
         self._tracks = np.random.default_rng()
         self.tracker = RaceTracker(len(seats), rules.overtake_margin)
+        # The tracker feeds the racing reward terms alone: a race without them skips it.
+        self.pays_race_terms = any(seat.reward.race_terms for seat in seats)
         self.slots = list(range(len(seats)))  # car k starts from grid slot slots[k] (0 = pole)
         self.possible_agents = [f"car_{k}" for k in range(len(seats))]
         self.agents: list[str] = []
@@ -115,14 +117,16 @@ class MultiCarEnv(ParallelEnv):
             for part, value in zip(out, results, strict=True):
                 part[agent] = value
         observations, rewards, terminations, truncations, infos = out
+        faults = [self._at_fault(k) for k in range(len(self.seats))]
         for agent in self.agents:
-            if self._at_fault(self._index[agent]):
+            if faults[self._index[agent]]:
                 if self.rules.contact == "end":
                     terminations[agent], truncations[agent] = True, False
                 elif self.rules.contact == "penalty":
                     rewards[agent] -= self.rules.contact_penalty
                     infos[agent]["reward_terms"]["car_contact"] = -self.rules.contact_penalty
-        self._pay_race_terms(racing, rewards, infos)
+        if self.pays_race_terms:
+            self._pay_race_terms(racing, faults, rewards, infos)
         self._add_race_info(infos)
         self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
         return observations, rewards, terminations, truncations, infos
@@ -170,19 +174,20 @@ class MultiCarEnv(ParallelEnv):
             seat.sim_factory = lambda _track, k=k: self.fleet.car(k)
             seat._use_track(self.track)
 
-    def _pay_race_terms(self, racing: list[bool], rewards: dict, infos: dict) -> None:
-        """Each stepped car's racing reward terms (none to pay when the reward has none)."""
+    def _pay_race_terms(self, racing: list[bool], faults: list[bool], rewards, infos) -> None:
+        """Each stepped car's racing reward terms; `faults`: per car, a car contact at fault."""
         steps = self.tracker.step([seat.laps.distance for seat in self.seats], racing)
         for agent in self.agents:
             k = self._index[agent]
             gained, net = steps[k]
-            step = RaceStep(gained, net, self._at_fault(k), self.track.length)
+            step = RaceStep(gained, net, faults[k], self.track.length)
             total, parts = self.seats[k].reward.race(step)
             rewards[agent] += total
             infos[agent]["reward_terms"].update(parts)
 
     def _at_fault(self, k: int) -> bool:
-        return any(c.cause == "car" and c.at_fault for c in self.fleet.contacts(k))
+        contacts = self.fleet.contacts(k)
+        return bool(contacts) and any(c.cause == "car" and c.at_fault for c in contacts)
 
     def _add_race_info(self, infos: dict[str, dict]) -> None:
         positions = race_order([seat.laps.progress for seat in self.seats])

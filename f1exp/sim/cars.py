@@ -127,7 +127,7 @@ def lower_to_rectangles(
     rectangle `skip` (the scanning car's own, when `corners` holds every car's)."""
     if len(corners) == 0:
         return ranges
-    x, y, yaw = (float(v) for v in pose)
+    x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
     angles = lidar.angles() if angles is None else angles
     px, py = x + lidar.offset * math.cos(yaw), y + lidar.offset * math.sin(yaw)
     _lower(ranges, angles, yaw, px, py, np.ascontiguousarray(corners, dtype=np.float64), skip)

@@ -26,7 +26,7 @@ import numpy as np
 
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState
-from f1exp.sim.cars import Contact, drives_into, lower_to_rectangles
+from f1exp.sim.cars import Contact, drives_into, footprint_corners, lower_to_rectangles
 from f1exp.sim.fleet import Fleet
 from f1exp.sim.lidar_casters import build_caster
 from f1exp.sim.mujoco_car import STEER_JOINTS, CarSpec, ackermann, bicycle_angle, car_mjcf
@@ -125,6 +125,7 @@ class MujocoCars(Fleet):
         )
         self.cars = [_Car(self.model, f"car{k}_") for k in range(cars)]
         self._car_of_geom = {c.geom: k for k, c in enumerate(self.cars)}
+        self._pose_adr = np.array([[c.q["x"], c.q["y"], c.q["yaw"]] for c in self.cars])
         self._drive_force = vehicle.m * vehicle.a_max
         # planar: the other cars' boxes cast in 2-D, as the walls (exact, tenfold faster than
         # mj_multiRay, which visits every wall geom of this model per ray)
@@ -154,6 +155,7 @@ class MujocoCars(Fleet):
         mujoco.mj_forward(m, d)
         walls, faults = self._touching({})
         self._contacts = self._report(walls, faults)
+        self._find_boxes()
         return [self.state(i) for i in range(self.count)]
 
     def step(self, commands: Sequence[tuple[float, float]]) -> list[CarState]:
@@ -168,20 +170,22 @@ class MujocoCars(Fleet):
         down, up = veh.sv_min * self.timestep, veh.sv_max * self.timestep
         walls: set[int] = set()
         faults: dict[tuple[int, int], tuple[bool, bool]] = {}
+        # the cars whose bicycle angle still moves towards its target (once there, it stands)
+        ramping = [(c, t) for c, t in zip(self.cars, targets, strict=True) if c.steer_cmd != t]
         for _ in range(self.substeps):
-            for c, target in zip(self.cars, targets, strict=True):
+            for c, target in ramping:
                 new = c.steer_cmd + min(max(target - c.steer_cmd, down), up)
-                if new != c.steer_cmd:
-                    c.steer_cmd = new
-                    left, right = c.steer_act
-                    d.ctrl[left], d.ctrl[right] = ackermann(
-                        new, veh.wheelbase, self.spec.track_width
-                    )
+                c.steer_cmd = new
+                left, right = c.steer_act
+                d.ctrl[left], d.ctrl[right] = ackermann(new, veh.wheelbase, self.spec.track_width)
+            if ramping:
+                ramping = [(c, t) for c, t in ramping if c.steer_cmd != t]
             mujoco.mj_step2(m, d)
             mujoco.mj_step1(m, d)  # the new state's contacts
             hit, faults = self._touching(faults)
             walls |= hit
         self._contacts = self._report(walls, faults)
+        self._find_boxes()
         return [self.state(i) for i in range(self.count)]
 
     def scan(self, car: int) -> np.ndarray:
@@ -190,7 +194,7 @@ class MujocoCars(Fleet):
         if self.count == 1:
             return ranges
         if self._planar:
-            return lower_to_rectangles(ranges, self.lidar, pose, self._boxes(car), self._angles)
+            return lower_to_rectangles(ranges, self.lidar, pose, self._boxes, self._angles, car)
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         point = np.array([x + self.lidar.offset * c, y + self.lidar.offset * s, self.lidar_height])
@@ -209,17 +213,11 @@ class MujocoCars(Fleet):
         ranges[hit] = np.minimum(ranges[hit], dist[hit])
         return ranges
 
-    def _boxes(self, car: int) -> np.ndarray:
-        """The other cars' body boxes in the plane (k, 4, 2): their geoms' poses in MuJoCo's
-        data (the chassis only yaws, so each box stands upright across the LiDAR's height)."""
-        d, hl, hw = self.data, 0.5 * self.vehicle.length, 0.5 * self.vehicle.width
-        local = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]])
-        boxes = []
-        for k, c in enumerate(self.cars):
-            if k != car:
-                axes = d.geom_xmat[c.geom].reshape(3, 3)[:2, :2]  # columns: box x, y in world
-                boxes.append(local @ axes.T + d.geom_xpos[c.geom, :2])
-        return np.array(boxes)
+    def _find_boxes(self) -> None:
+        """Every car's body box in the plane (cars, 4, 2), for the scans: the chassis box is
+        the footprint at base_link (car_mjcf places it there, and the chassis only yaws, so it
+        stands upright across the LiDAR's height)."""
+        self._boxes = footprint_corners(self.footprint, self.data.qpos[self._pose_adr])
 
     def state(self, car: int) -> CarState:
         c, qpos, qvel = self.cars[car], self.data.qpos, self.data.qvel
@@ -253,7 +251,10 @@ class MujocoCars(Fleet):
         """(cars whose body touches a wall in the current state, `faults` by car pair with the
         pairs touching for the first time judged now)."""
         walls, of = set(), self._car_of_geom
-        for a, b in self.data.contact.geom.tolist():
+        geoms = self.data.contact.geom.ravel().tolist()
+        if of.keys().isdisjoint(geoms):
+            return walls, faults  # no body box touches anything: wheels on the ground alone
+        for a, b in zip(geoms[::2], geoms[1::2], strict=True):
             ca, cb = of.get(a), of.get(b)
             if ca is None and cb is None:
                 continue  # wheels on the ground

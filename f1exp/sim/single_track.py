@@ -182,15 +182,18 @@ class SingleTrackBackend(SimBackend):
         self._s = (s[0], s[1], s[2], 0.0, s[4], 0.0, beta)
 
     def scan(self) -> np.ndarray:
+        return self.rays.cast(self.base_link())
+
+    def base_link(self) -> tuple[float, float, float]:
+        """base_link (x, y, yaw): the rear-axle centre, lr behind the CoG (floats: the scans'
+        input, where an array would cost more than the arithmetic)."""
         x, y, _, _, yaw, _, _ = self._s
-        lr = self._lr  # the pose as `pose` gives it, without its array
-        return self.rays.cast((x - lr * math.cos(yaw), y - lr * math.sin(yaw), yaw))
+        return (x - self._lr * math.cos(yaw), y - self._lr * math.sin(yaw), yaw)
 
     @property
     def pose(self) -> np.ndarray:
-        """base_link [x, y, yaw]: the rear-axle centre, lr behind the CoG."""
-        x, y, _, _, yaw, _, _ = self._s
-        return np.array([x - self._lr * math.cos(yaw), y - self._lr * math.sin(yaw), yaw])
+        """base_link [x, y, yaw] as an array."""
+        return np.array(self.base_link())
 
     @property
     def state(self) -> CarState:

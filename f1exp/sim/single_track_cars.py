@@ -53,7 +53,9 @@ class SingleTrackCars(Fleet):
         return states
 
     def scan(self, car: int) -> np.ndarray:
-        ranges, pose = self.cars[car].scan(), self.cars[car].pose
+        backend = self.cars[car]
+        pose = backend.base_link()
+        ranges = backend.rays.cast(pose)
         return lower_to_rectangles(ranges, self.lidar, pose, self._corners, self._angles, car)
 
     def state(self, car: int) -> CarState:
@@ -66,7 +68,7 @@ class SingleTrackCars(Fleet):
         self.cars[car].set_vehicle(vehicle)
 
     def _find_contacts(self, states: list[CarState]) -> list[list[Contact]]:
-        poses = np.array([s.pose for s in states])
+        poses = np.array([(s.x, s.y, s.yaw) for s in states])
         self._corners = footprint_corners(self.footprint, poses)  # the scans' too
         found = car_contacts(
             self.footprint, poses, [s.speed for s in states], self.fault_speed, self._corners

@@ -96,3 +96,20 @@ def test_one_car_fleets_match_the_one_car_backends():
             a, b = alone.step(0.1, 2.0), one.step([(0.1, 2.0)])[0]
         assert a == b
         np.testing.assert_array_equal(alone.scan(), one.scan(0))
+
+
+def test_mujocos_planar_car_boxes_are_its_chassis_geoms():
+    # The planar scan's boxes come from the cars' base_link poses and the footprint: they must
+    # be MuJoCo's own chassis boxes (geom pose and size) as the cars steer and yaw.
+    cars = fleet("mujoco", "planar")
+    cars.reset([TRACK.pose_at(2.0), TRACK.pose_at(6.0, 0.3)])
+    for _ in range(15):
+        cars.step([(0.3, 2.0), (-0.2, 1.0)])
+    d, m = cars.data, cars.model
+    for k, car in enumerate(cars.cars):
+        half = m.geom_size[car.geom, :2]
+        local = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * half
+        axes = d.geom_xmat[car.geom].reshape(3, 3)[:2, :2]
+        geom_box = local @ axes.T + d.geom_xpos[car.geom, :2]
+        assert abs(cars.state(k).yaw - TRACK.pose_at(2.0 + 4.0 * k)[2]) > 0.05  # it has turned
+        np.testing.assert_allclose(cars._boxes[k], geom_box, atol=1e-9)

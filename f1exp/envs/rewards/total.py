@@ -17,6 +17,7 @@ class Reward:
             if not isinstance(term, RewardTerm):
                 raise TypeError(f"reward.terms.{name} is not a RewardTerm: {type(term).__name__}")
         self.terms = dict(terms)
+        self.race_terms = {n: t for n, t in self.terms.items() if isinstance(t, RaceTerm)}
 
     def __call__(self, ctx: StepContext) -> tuple[float, dict[str, float]]:
         """Total reward and each weighted term (for logging as reward/<name>); the race
@@ -26,9 +27,5 @@ class Reward:
 
     def race(self, step: RaceStep) -> tuple[float, dict[str, float]]:
         """The race terms' total and each weighted one, for one car's step of a race."""
-        parts = {
-            name: term.weight * term.race(step)
-            for name, term in self.terms.items()
-            if isinstance(term, RaceTerm)
-        }
+        parts = {name: term.weight * term.race(step) for name, term in self.race_terms.items()}
         return float(sum(parts.values())), parts
