@@ -105,6 +105,12 @@ class MujocoCars(Fleet):
         option = (
             f'timestep="{timestep:.12g}" integrator="{integrator}" gravity="0 0 {-gravity:.12g}"'
         )
+        # per car, its body box's contact count (MujocoBackend's sensor): the wall contacts of a
+        # period in which no two cars can meet, without reading the contact list every step
+        sensors = "".join(
+            f'<contact name="car{k}_chassis_contacts" geom1="car{k}_chassis" data="found" num="1"/>'
+            for k in range(cars)
+        )
         xml = collision_xml(
             wall_lines,
             walls,
@@ -112,9 +118,13 @@ class MujocoCars(Fleet):
             option=option,
             bodies="\n".join(bodies),
             actuators="".join(actuators),
+            sensors=sensors,
         )
         self.model = mujoco.MjModel.from_xml_string(xml)
         self.data = mujoco.MjData(self.model)
+        # MjData builds a new numpy view at every attribute read; its buffers never move
+        d = self.data
+        self._qpos, self._qvel, self._ctrl, self._sensordata = d.qpos, d.qvel, d.ctrl, d.sensordata
         self._walls = build_caster(
             lidar_caster,
             wall_lines,
@@ -126,6 +136,10 @@ class MujocoCars(Fleet):
         self.cars = [_Car(self.model, f"car{k}_") for k in range(cars)]
         self._car_of_geom = {c.geom: k for k, c in enumerate(self.cars)}
         self._pose_adr = np.array([[c.q["x"], c.q["y"], c.q["yaw"]] for c in self.cars])
+        self._sensor_adr = [int(self.model.sensor(f"car{k}_chassis_contacts").adr[0])
+                            for k in range(cars)]  # fmt: skip
+        # two body boxes whose centres are farther apart than this cannot touch (car_contacts)
+        self._reach = math.hypot(vehicle.length, vehicle.width)
         self._drive_force = vehicle.m * vehicle.a_max
         # planar: the other cars' boxes cast in 2-D, as the walls (exact, tenfold faster than
         # mj_multiRay, which visits every wall geom of this model per ray)
@@ -161,29 +175,43 @@ class MujocoCars(Fleet):
     def step(self, commands: Sequence[tuple[float, float]]) -> list[CarState]:
         if len(commands) != self.count:
             raise ValueError(f"a step needs {self.count} (steer, speed) commands (race.cars)")
-        veh, m, d = self.vehicle, self.model, self.data
+        veh, m, d, ctrl = self.vehicle, self.model, self.data, self._ctrl
         targets = []
         for c, (steer, speed) in zip(self.cars, commands, strict=True):
             targets.append(min(max(float(steer), veh.s_min), veh.s_max))
-            d.ctrl[c.drive] = min(max(float(speed), veh.v_min), veh.v_max)
+            ctrl[c.drive] = min(max(float(speed), veh.v_min), veh.v_max)
             self._limit_drive_force(c)
         down, up = veh.sv_min * self.timestep, veh.sv_max * self.timestep
+        # Cars apart: only walls can touch them this period, which the sensors count (as
+        # MujocoBackend's); else the contact list after every physics step, for the fault.
+        apart = self._apart()
         walls: set[int] = set()
         faults: dict[tuple[int, int], tuple[bool, bool]] = {}
+        touched = [0.0] * self.count
+        sensordata, sensors = self._sensordata, self._sensor_adr
         # the cars whose bicycle angle still moves towards its target (once there, it stands)
         ramping = [(c, t) for c, t in zip(self.cars, targets, strict=True) if c.steer_cmd != t]
-        for _ in range(self.substeps):
+        for i in range(self.substeps):
             for c, target in ramping:
                 new = c.steer_cmd + min(max(target - c.steer_cmd, down), up)
                 c.steer_cmd = new
                 left, right = c.steer_act
-                d.ctrl[left], d.ctrl[right] = ackermann(new, veh.wheelbase, self.spec.track_width)
+                ctrl[left], ctrl[right] = ackermann(new, veh.wheelbase, self.spec.track_width)
             if ramping:
                 ramping = [(c, t) for c, t in ramping if c.steer_cmd != t]
             mujoco.mj_step2(m, d)
-            mujoco.mj_step1(m, d)  # the new state's contacts
-            hit, faults = self._touching(faults)
-            walls |= hit
+            if not apart:
+                mujoco.mj_step1(m, d)  # the new state's contacts
+                hit, faults = self._touching(faults)
+                walls |= hit
+                continue
+            if i:  # the sensors now describe the state this physics step started from
+                for k, adr in enumerate(sensors):
+                    touched[k] += sensordata[adr]
+            mujoco.mj_step1(m, d)
+        if apart:  # the period's last state, whose contacts no sensor has counted yet
+            walls, faults = self._touching(faults)
+            walls |= {k for k, n in enumerate(touched) if n > 0}
         self._contacts = self._report(walls, faults)
         self._find_boxes()
         return [self.state(i) for i in range(self.count)]
@@ -217,10 +245,10 @@ class MujocoCars(Fleet):
         """Every car's body box in the plane (cars, 4, 2), for the scans: the chassis box is
         the footprint at base_link (car_mjcf places it there, and the chassis only yaws, so it
         stands upright across the LiDAR's height)."""
-        self._boxes = footprint_corners(self.footprint, self.data.qpos[self._pose_adr])
+        self._boxes = footprint_corners(self.footprint, self._qpos[self._pose_adr])
 
     def state(self, car: int) -> CarState:
-        c, qpos, qvel = self.cars[car], self.data.qpos, self.data.qvel
+        c, qpos, qvel = self.cars[car], self._qpos, self._qvel
         steer = bicycle_angle(
             float(qpos[c.q["steer_left"]]), float(qpos[c.q["steer_right"]]),
             self.vehicle.wheelbase, self.spec.track_width,
@@ -240,12 +268,36 @@ class MujocoCars(Fleet):
     # -- helpers --------------------------------------------------------------------------------
 
     def _pose(self, car: int) -> tuple[float, float, float]:
-        c, qpos = self.cars[car], self.data.qpos
+        c, qpos = self.cars[car], self._qpos
         return float(qpos[c.q["x"]]), float(qpos[c.q["y"]]), float(qpos[c.q["yaw"]])
 
     def _speed(self, c: _Car) -> float:
-        yaw, qvel = float(self.data.qpos[c.q["yaw"]]), self.data.qvel
+        yaw, qvel = float(self._qpos[c.q["yaw"]]), self._qvel
         return float(qvel[c.v["x"]]) * math.cos(yaw) + float(qvel[c.v["y"]]) * math.sin(yaw)
+
+    def _apart(self) -> bool:
+        """Whether no two body boxes can touch within the coming control period: each pair's
+        centres farther apart than the boxes' reach plus twice what both could travel in it
+        (speed, the box centre's swing about the rear axle, full acceleration)."""
+        qpos, qvel, dt, ahead = (
+            self._qpos,
+            self._qvel,
+            self.control_dt,
+            self.footprint.center_offset,
+        )
+        centres, travel = [], []
+        for c in self.cars:
+            x, y, yaw = float(qpos[c.q["x"]]), float(qpos[c.q["y"]]), float(qpos[c.q["yaw"]])
+            centres.append((x + ahead * math.cos(yaw), y + ahead * math.sin(yaw)))
+            speed = math.hypot(float(qvel[c.v["x"]]), float(qvel[c.v["y"]]))
+            swing = abs(float(qvel[c.v["yaw"]])) * abs(ahead)
+            travel.append((speed + swing) * dt + self.vehicle.a_max * dt * dt)
+        for i in range(self.count):
+            for j in range(i + 1, self.count):
+                margin = 2.0 * (travel[i] + travel[j])
+                if math.dist(centres[i], centres[j]) <= self._reach + margin:
+                    return False
+        return True
 
     def _touching(self, faults: dict) -> tuple[set[int], dict]:
         """(cars whose body touches a wall in the current state, `faults` by car pair with the

@@ -113,3 +113,25 @@ def test_mujocos_planar_car_boxes_are_its_chassis_geoms():
         geom_box = local @ axes.T + d.geom_xpos[car.geom, :2]
         assert abs(cars.state(k).yaw - TRACK.pose_at(2.0 + 4.0 * k)[2]) > 0.05  # it has turned
         np.testing.assert_allclose(cars._boxes[k], geom_box, atol=1e-9)
+
+
+def test_mujocos_sensor_path_for_cars_apart_matches_the_contact_list_path():
+    # While no two cars can meet in a period, MujocoCars counts wall contacts by its sensors;
+    # forced onto the contact list every physics step it must give the same states and
+    # contacts: car 1 steering into the wall far from car 0, then car 0 driving into car 1.
+    fast, listed = fleet("mujoco", "planar"), fleet("mujoco", "planar")
+    listed._apart = lambda: False
+    seen = {"wall while apart": 0, "car": 0}
+    scenes = [([TRACK.pose_at(2.0), TRACK.pose_at(7.0)], [(0.0, 0.0), (0.4, 1.5)]),
+              ([TRACK.pose_at(2.0), TRACK.pose_at(6.0)], [(0.0, 3.0), (0.0, 0.0)])]  # fmt: skip
+    for poses, commands in scenes:
+        fast.reset(poses)
+        listed.reset(poses)
+        for _ in range(60):
+            apart = fast._apart()
+            assert fast.step(commands) == listed.step(commands)
+            contacts = [fast.contacts(k) for k in range(2)]
+            assert contacts == [listed.contacts(k) for k in range(2)]
+            seen["wall while apart"] += apart and any(c.cause == "wall" for c in contacts[1])
+            seen["car"] += any(c.cause == "car" for c in contacts[0])
+    assert seen["wall while apart"] > 0 and seen["car"] > 0, seen
