@@ -1,5 +1,6 @@
 """The DreamerV3 weights shipped in experiments/results/ (the generalist, its head-to-head
-fine-tune, both under the generalist's contract) load and drive as the README says."""
+fine-tune and that one's MuJoCo fine-tune, all under the generalist's contract) load and drive as
+the README says."""
 
 from pathlib import Path
 
@@ -11,7 +12,9 @@ from f1exp.agents.build import build_policy
 from f1exp.config import REPO_ROOT, compose
 
 RESULTS = Path(REPO_ROOT) / "experiments" / "results"
-SHIPPED = [RESULTS / "generalist" / "agent.pt", RESULTS / "head_to_head" / "agent.pt"]
+SHIPPED = [
+    RESULTS / name / "agent.pt" for name in ("generalist", "head_to_head", "head_to_head_mujoco")
+]
 
 
 @pytest.mark.parametrize("agent", SHIPPED, ids=lambda p: p.parent.name)
