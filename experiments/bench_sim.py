@@ -504,6 +504,14 @@ def print_env_table(args, vehicle, lidar: LidarSensor) -> None:
         name = f"f1tenth_gym num_agents={args.cars}"
         row(name, args.cars, cpu, wall, gym[1], gym_race)
         print(f"f1tenth_gym {args.cars} cars: resets in its runs: {list(resets)}")
+    # Each round times one car and then the race back to back: the median of the rounds' own
+    # ratios holds when the host's speed drifts between rounds, which the medians' ratio does not.
+    paired = {
+        b: statistics.median(r[1] / o[1] for r, o in zip(results, runs[(b, 1)], strict=True))
+        for b, results in race_runs.items()
+    }
+    print(f"x 1 car, round by round (median of each round's {args.cars}-car / 1-car wall ratio): "
+          + ", ".join(f"sim={b} {v:.2f}" for b, v in paired.items()))  # fmt: skip
 
 
 if __name__ == "__main__":
