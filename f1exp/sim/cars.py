@@ -84,6 +84,12 @@ def drives_into(
     return length > 0.0 and float(np.dot(velocity, line)) / length > fault_speed
 
 
+def contact_reach(footprint: Footprint) -> float:
+    """Two footprints whose centres lie farther apart than this (two circumradii) cannot touch:
+    most pairs, most steps, need no further test."""
+    return math.hypot(footprint.length, footprint.width)
+
+
 def car_contacts(
     footprint: Footprint, poses: np.ndarray, speeds, fault_speed: float, corners=None
 ) -> list[list[Contact]]:
@@ -97,8 +103,7 @@ def car_contacts(
         (x + ahead * c, y + ahead * s)
         for (x, y), (c, s) in zip(poses[:, :2].tolist(), heading, strict=True)
     ]
-    # Footprints farther apart than two circumradii cannot touch: most pairs, most steps.
-    reach = math.hypot(footprint.length, footprint.width)
+    reach = contact_reach(footprint)
     found: list[list[Contact]] = [[] for _ in centres]
     for i in range(len(centres)):
         for j in range(i + 1, len(centres)):

@@ -45,6 +45,7 @@ from f1exp.sim.mujoco_car import (
     ackermann,
     bicycle_angle,
     car_mjcf,
+    chassis_contact_sensor,
     chassis_inertial,
 )
 from f1exp.sim.scene import RayScene, WallSpec, collision_xml
@@ -91,7 +92,7 @@ class MujocoBackend(SimBackend):
         option = (
             f'timestep="{timestep:.12g}" integrator="{integrator}" gravity="0 0 {-gravity:.12g}"'
         )
-        sensor = '<contact name="chassis_contacts" geom1="chassis" data="found" num="1"/>'
+        sensor = chassis_contact_sensor()
         xml = collision_xml(
             wall_lines,
             walls,

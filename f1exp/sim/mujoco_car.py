@@ -105,6 +105,15 @@ def chassis_inertial(car: CarSpec, vehicle: VehicleParams) -> tuple[float, float
     return m_chassis, x_chassis, izz
 
 
+def chassis_contact_sensor(prefix: str = "") -> str:
+    """The MJCF sensor `{prefix}chassis_contacts`: how many contacts the chassis box has (only
+    walls and other cars' boxes can touch it), computed with the accelerations, so after
+    mj_step2 it describes the state that physics step started from."""
+    return (
+        f'<contact name="{prefix}chassis_contacts" geom1="{prefix}chassis" data="found" num="1"/>'
+    )
+
+
 def car_mjcf(
     car: CarSpec,
     vehicle: VehicleParams,

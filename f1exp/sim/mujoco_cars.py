@@ -26,10 +26,23 @@ import numpy as np
 
 from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState
-from f1exp.sim.cars import Contact, drives_into, footprint_corners, lower_to_rectangles
+from f1exp.sim.cars import (
+    Contact,
+    contact_reach,
+    drives_into,
+    footprint_corners,
+    lower_to_rectangles,
+)
 from f1exp.sim.fleet import Fleet
 from f1exp.sim.lidar_casters import build_caster
-from f1exp.sim.mujoco_car import STEER_JOINTS, CarSpec, ackermann, bicycle_angle, car_mjcf
+from f1exp.sim.mujoco_car import (
+    STEER_JOINTS,
+    CarSpec,
+    ackermann,
+    bicycle_angle,
+    car_mjcf,
+    chassis_contact_sensor,
+)
 from f1exp.sim.scene import BODY_BIT, RayScene, WallSpec, collision_xml
 from f1exp.sim.vehicle import VehicleParams
 
@@ -107,10 +120,7 @@ class MujocoCars(Fleet):
         )
         # per car, its body box's contact count (MujocoBackend's sensor): the wall contacts of a
         # period in which no two cars can meet, without reading the contact list every step
-        sensors = "".join(
-            f'<contact name="car{k}_chassis_contacts" geom1="car{k}_chassis" data="found" num="1"/>'
-            for k in range(cars)
-        )
+        sensors = "".join(chassis_contact_sensor(f"car{k}_") for k in range(cars))
         xml = collision_xml(
             wall_lines,
             walls,
@@ -138,8 +148,7 @@ class MujocoCars(Fleet):
         self._pose_adr = np.array([[c.q["x"], c.q["y"], c.q["yaw"]] for c in self.cars])
         self._sensor_adr = [int(self.model.sensor(f"car{k}_chassis_contacts").adr[0])
                             for k in range(cars)]  # fmt: skip
-        # two body boxes whose centres are farther apart than this cannot touch (car_contacts)
-        self._reach = math.hypot(vehicle.length, vehicle.width)
+        self._reach = contact_reach(vehicle.footprint)
         self._drive_force = vehicle.m * vehicle.a_max
         # planar: the other cars' boxes cast in 2-D, as the walls (exact, tenfold faster than
         # mj_multiRay, which visits every wall geom of this model per ray)
@@ -279,15 +288,10 @@ class MujocoCars(Fleet):
         """Whether no two body boxes can touch within the coming control period: each pair's
         centres farther apart than the boxes' reach plus twice what both could travel in it
         (speed, the box centre's swing about the rear axle, full acceleration)."""
-        qpos, qvel, dt, ahead = (
-            self._qpos,
-            self._qvel,
-            self.control_dt,
-            self.footprint.center_offset,
-        )
+        qvel, dt, ahead = self._qvel, self.control_dt, self.footprint.center_offset
         centres, travel = [], []
-        for c in self.cars:
-            x, y, yaw = float(qpos[c.q["x"]]), float(qpos[c.q["y"]]), float(qpos[c.q["yaw"]])
+        for k, c in enumerate(self.cars):
+            x, y, yaw = self._pose(k)
             centres.append((x + ahead * math.cos(yaw), y + ahead * math.sin(yaw)))
             speed = math.hypot(float(qvel[c.v["x"]]), float(qvel[c.v["y"]]))
             swing = abs(float(qvel[c.v["yaw"]])) * abs(ahead)
