@@ -5,10 +5,12 @@ with its body box in a geom group of its own kind (CAR_BODY_GROUP) and contact b
 body boxes touch each other (CAR_BIT) as well as the walls. The physics step, steering ramp,
 drive-force limit and contact timing are those of MujocoBackend, for every car at once.
 
-Contacts: after every physics step the contact list is read; a pair of body boxes is a car-car
-contact (its fault, f1exp.sim.cars.drives_into, judged from the velocities at the first physics
-step of the period that has it), a body box with anything else a wall contact (wheels touch only
-the ground). The bodies push each other as MuJoCo's contacts do.
+Contacts: while two cars could meet within the control period, the contact list is read after
+every physics step; a pair of body boxes is a car-car contact (its fault,
+f1exp.sim.cars.drives_into, judged from the velocities at the first physics step of the period
+that has it), a body box with anything else a wall contact (wheels touch only the ground). When
+no two can (`_apart`), each car's chassis contact sensor counts its wall contacts, as the one-car
+backend's does. The bodies push each other as MuJoCo's contacts do.
 
 LiDAR: the walls through the configured caster (as for one car), then the other cars' body
 boxes, never the own car's: with `lidar_caster=planar` cast exactly in 2-D on the boxes at
