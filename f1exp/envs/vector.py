@@ -194,7 +194,11 @@ class WorkerVectorEnv(gym.vector.AsyncVectorEnv):
 
 
 def make_vector_env(
-    cfg: DictConfig, num_envs: int, workers: str, timeout: float | None = None
+    cfg: DictConfig,
+    num_envs: int,
+    workers: str,
+    timeout: float | None = None,
+    configs: list[DictConfig] | None = None,
 ) -> gym.vector.VectorEnv:
     """Gymnasium vector env with next-step autoreset: the step after an episode's last step
     returns the new episode's first observation (reward 0), which is exactly the is_first
@@ -202,18 +206,23 @@ def make_vector_env(
 
     workers = "none" steps every env in this process; "process" gives each its own process
     (shared-memory observations, spawned), for multi-core machines. `timeout` (s) bounds every
-    worker step/reset: `trainer.worker_timeout` if set, else WORKER_TIMEOUT.
+    worker step/reset: `trainer.worker_timeout` if set, else WORKER_TIMEOUT. `configs`, one per
+    env, replaces `cfg` for each (f1exp.training.sim_mix: envs on different simulators).
     """
     if num_envs < 1:
         raise ValueError(f"trainer.num_envs must be >= 1, got {num_envs}")
+    if configs is None:
+        configs = [cfg] * num_envs
+    if len(configs) != num_envs:
+        raise ValueError(f"{len(configs)} env configs for trainer.num_envs={num_envs}")
     mode = gym.vector.AutoresetMode.NEXT_STEP
     if workers == "none":
-        fns = [partial(_make, cfg, i) for i in range(num_envs)]
+        fns = [partial(_make, c, i) for i, c in enumerate(configs)]
         return gym.vector.SyncVectorEnv(fns, autoreset_mode=mode)
     if workers == "process":
         if timeout is None:
             timeout = float(cfg.get("trainer", {}).get("worker_timeout", WORKER_TIMEOUT))
-        fns = [partial(_make, cfg, i, True) for i in range(num_envs)]
+        fns = [partial(_make, c, i, True) for i, c in enumerate(configs)]
         return WorkerVectorEnv(
             fns, timeout, shared_memory=True, context="spawn", autoreset_mode=mode
         )

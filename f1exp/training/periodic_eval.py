@@ -5,7 +5,8 @@ on a configurable set of tracks.
 option (e.g. `oval`), `NAME@SEED` for a seeded option with track.seed=SEED (held-out procedural
 tracks: `generator@2147483648`; training draws its per-episode seeds below 2**31), or `csv:PATH`
 for a centerline file. Evaluation runs the nominal car and sensor (randomize=none): the figure
-that selects best.pt must not depend on the episode's draw.
+that selects best.pt must not depend on the episode's draw. With `trainer.sims` every track is
+driven on every simulator of the list, logged as `eval_TRACK@SIM/*` past the first.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from f1exp.config import compose
 from f1exp.envs.factory import build_env
 from f1exp.evaluation import evaluation_config, run_episode, summarize
 from f1exp.evaluation.video import gif_recorder
+from f1exp.training.sim_mix import sim_names, with_sim
 
 
 def track_config(name: str, cfg: DictConfig) -> DictConfig:
@@ -48,14 +50,18 @@ class PeriodicEvaluator:
         base.env.max_laps = int(ev.laps)
         self.envs = {}
         self.video = bool(ev.video)  # the first track's episodes as GIFs (in memory)
+        sims = sim_names(cfg)
         for name in ev.tracks:
             c = base.copy()
             c.track = track_config(str(name), cfg)
             c.env.new_track_each_episode = False
             c.randomize = compose(["randomize=none"]).randomize
-            video = self.video and not self.envs
-            env = build_env(c, render_mode="rgb_array" if video else None)
-            self.envs[str(name)] = gif_recorder(env, cfg.eval) if video else env
+            for k, sim in enumerate(sims or [None]):
+                video = self.video and not self.envs
+                ck = c if sim is None else with_sim(c, sim)
+                env = build_env(ck, render_mode="rgb_array" if video else None)
+                key = str(name) if k == 0 else f"{name}@{sim}"
+                self.envs[key] = gif_recorder(env, cfg.eval) if video else env
         self.learner = learner
         self.episodes = int(ev.episodes)
         self.seed = int(cfg.seed)

@@ -84,6 +84,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     from f1exp.training.collector import Collector
     from f1exp.training.periodic_eval import PeriodicEvaluator
     from f1exp.training.schedule import Every, EveryMinutes
+    from f1exp.training.sim_mix import env_configs
     from f1exp.training.stop import RunStopped, StopOnSignal
 
     t = cfg.trainer
@@ -96,7 +97,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
 
     train_env_cfg = cfg.copy()
     train_env_cfg.env.start.mode = t.start_mode
-    envs = make_vector_env(train_env_cfg, int(t.num_envs), str(t.workers))
+    envs = make_vector_env(
+        train_env_cfg,
+        int(t.num_envs),
+        str(t.workers),
+        configs=env_configs(train_env_cfg, int(t.num_envs)),  # trainer.sims
+    )
     obs_space = envs.single_observation_space
     learner = build_learner(cfg, obs_space, envs.single_action_space, device)
     log.info(learner.summary())
