@@ -186,7 +186,8 @@ class MultiCarEnv(ParallelEnv):
             infos[agent]["reward_terms"].update(parts)
 
     def _at_fault(self, k: int) -> bool:
-        return any(c.cause == "car" and c.at_fault for c in self.fleet.contacts(k))
+        contacts = self.fleet.contacts(k)  # most steps none
+        return bool(contacts) and any(c.cause == "car" and c.at_fault for c in contacts)
 
     def _add_race_info(self, infos: dict[str, dict]) -> None:
         positions = race_order([seat.laps.progress for seat in self.seats])

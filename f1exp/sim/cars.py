@@ -20,10 +20,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import numba
 import numpy as np
 
+from f1exp.sim.planar_rays import lower_to_boxes
 from f1exp.sim.scene import Footprint
 
 CAUSES = ("wall", "car")
@@ -65,12 +67,23 @@ def _corners(poses, hl, hw, ahead):
 def rectangles_touch(a: np.ndarray, b: np.ndarray) -> bool:
     """Whether two rectangles (4, 2 corners each, in order round the edge) touch or overlap:
     no edge normal of either separates their shadows by more than zero."""
+    as_corners = partial(np.ascontiguousarray, dtype=np.float64)
+    return bool(_touch(as_corners(a), as_corners(b)))
+
+
+@numba.njit(cache=True)
+def _touch(a, b):
     for poly in (a, b):
         for k in range(4):
-            edge = poly[(k + 1) % 4] - poly[k]
-            normal = np.array([-edge[1], edge[0]])
-            pa, pb = a @ normal, b @ normal
-            if pa.max() < pb.min() or pb.max() < pa.min():
+            nx = -(poly[(k + 1) % 4, 1] - poly[k, 1])
+            ny = poly[(k + 1) % 4, 0] - poly[k, 0]
+            a_lo, a_hi, b_lo, b_hi = np.inf, -np.inf, np.inf, -np.inf
+            for m in range(4):
+                pa = a[m, 0] * nx + a[m, 1] * ny
+                pb = b[m, 0] * nx + b[m, 1] * ny
+                a_lo, a_hi = min(a_lo, pa), max(a_hi, pa)
+                b_lo, b_hi = min(b_lo, pb), max(b_hi, pb)
+            if a_hi < b_lo or b_hi < a_lo:
                 return False
     return True
 
@@ -91,32 +104,65 @@ def contact_reach(footprint: Footprint) -> float:
 
 
 def car_contacts(
-    footprint: Footprint, poses: np.ndarray, speeds, fault_speed: float, corners=None
+    footprint: Footprint, poses: np.ndarray, speeds, fault_speed: float
 ) -> list[list[Contact]]:
     """Per car, its contacts with the other cars at these base_link poses and signed speeds
-    (velocity taken along the heading), each with its fault; `corners`: the footprints at the
-    poses, if the caller has them."""
-    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
-    ahead = footprint.center_offset
-    heading = [(math.cos(yaw), math.sin(yaw)) for yaw in poses[:, 2].tolist()]
-    centres = [
-        (x + ahead * c, y + ahead * s)
-        for (x, y), (c, s) in zip(poses[:, :2].tolist(), heading, strict=True)
-    ]
-    reach = contact_reach(footprint)
-    found: list[list[Contact]] = [[] for _ in centres]
-    for i in range(len(centres)):
-        for j in range(i + 1, len(centres)):
-            if math.dist(centres[i], centres[j]) > reach:
-                continue
-            corners = footprint_corners(footprint, poses) if corners is None else corners
-            if rectangles_touch(corners[i], corners[j]):
-                v_i, v_j = (speeds[i] * np.array(heading[i]), speeds[j] * np.array(heading[j]))
-                fault_i = drives_into(np.array(centres[i]), v_i, np.array(centres[j]), fault_speed)
-                fault_j = drives_into(np.array(centres[j]), v_j, np.array(centres[i]), fault_speed)
-                found[i].append(Contact("car", j, fault_i))
-                found[j].append(Contact("car", i, fault_j))
+    (velocity taken along the heading), each with its fault."""
+    poses = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 3)
+    speeds = np.ascontiguousarray(speeds, dtype=np.float64)
+    _, codes, touching = fleet_contacts(poses, speeds, *body_numbers(footprint), fault_speed)
+    return contacts_from_codes(codes, touching)
+
+
+def body_numbers(footprint: Footprint) -> tuple[float, float, float, float]:
+    """(half length, half width, centre ahead of base_link, contact reach): fleet_contacts'."""
+    return (0.5 * footprint.length, 0.5 * footprint.width, footprint.center_offset,
+            contact_reach(footprint))  # fmt: skip
+
+
+def contacts_from_codes(codes: np.ndarray, touching: int) -> list[list[Contact]]:
+    """fleet_contacts' codes as each car's Contact list."""
+    found: list[list[Contact]] = [[] for _ in range(len(codes))]
+    if touching:  # most steps none: no Python loop over the pairs
+        for i, j in zip(*np.nonzero(codes), strict=True):
+            found[i].append(Contact("car", int(j), bool(codes[i, j] == AT_FAULT)))
     return found
+
+
+TOUCHING, AT_FAULT = 1, 2  # _contact_codes' entries (0: apart)
+
+
+@numba.njit(cache=True)
+def fleet_contacts(poses, speeds, hl, hw, ahead, reach, fault_speed):
+    """(corners, codes, count) for cars at base_link poses (cars, 3) and signed speeds: the
+    footprints (footprint_corners), codes[i, j] TOUCHING or AT_FAULT (car i drives into car j:
+    drives_into) for each touching pair and 0 elsewhere, and the number of touching pairs.
+    One compiled call: in Python the pairs cost more per step than the rest of a race's
+    contact handling."""
+    n = poses.shape[0]
+    corners = _corners(poses, hl, hw, ahead)
+    codes = np.zeros((n, n), np.int8)
+    cx, cy = np.empty(n), np.empty(n)
+    for i in range(n):
+        cx[i] = poses[i, 0] + ahead * math.cos(poses[i, 2])
+        cy[i] = poses[i, 1] + ahead * math.sin(poses[i, 2])
+    count = 0
+    for i in range(n):
+        for j in range(i + 1, n):
+            lx, ly = cx[j] - cx[i], cy[j] - cy[i]
+            length = math.hypot(lx, ly)
+            if length > reach or not _touch(corners[i], corners[j]):
+                continue
+            count += 1
+            codes[i, j], codes[j, i] = TOUCHING, TOUCHING
+            if length > 0.0:
+                ci, si = math.cos(poses[i, 2]), math.sin(poses[i, 2])
+                cj, sj = math.cos(poses[j, 2]), math.sin(poses[j, 2])
+                if speeds[i] * (ci * lx + si * ly) / length > fault_speed:
+                    codes[i, j] = AT_FAULT
+                if -speeds[j] * (cj * lx + sj * ly) / length > fault_speed:
+                    codes[j, i] = AT_FAULT
+    return corners, codes, count
 
 
 def lower_to_rectangles(
@@ -135,54 +181,6 @@ def lower_to_rectangles(
     x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
     angles = lidar.angles() if angles is None else angles
     px, py = x + lidar.offset * math.cos(yaw), y + lidar.offset * math.sin(yaw)
-    _lower(ranges, angles, yaw, px, py, np.ascontiguousarray(corners, dtype=np.float64), skip)
+    boxes = np.ascontiguousarray(corners, dtype=np.float64)
+    lower_to_boxes(ranges, angles, yaw, px, py, boxes, skip)
     return ranges
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _lower(out, angles, yaw, px, py, corners, skip):
-    """Each beam (px, py) + t (cos, sin)(angle + yaw), t > 0, against each edge a + w (b - a),
-    0 <= w <= 1. Only the beams whose angle falls in the rectangle's angular extent seen from
-    the sensor are tested (the beams are evenly spaced: an index window), a few dozen of the
-    1080 for a car ahead."""
-    n = out.shape[0]
-    a0, inc = angles[0], (angles[n - 1] - angles[0]) / (n - 1)
-    reach = out.max()
-    for r in range(corners.shape[0]):
-        if r == skip:
-            continue
-        # Skip a rectangle beyond every beam's current reach (its bounding circle).
-        cx = 0.25 * (corners[r, 0, 0] + corners[r, 1, 0] + corners[r, 2, 0] + corners[r, 3, 0])
-        cy = 0.25 * (corners[r, 0, 1] + corners[r, 1, 1] + corners[r, 2, 1] + corners[r, 3, 1])
-        radius = math.hypot(corners[r, 0, 0] - cx, corners[r, 0, 1] - cy)
-        distance = math.hypot(cx - px, cy - py)
-        if distance - radius >= reach:
-            continue
-        # The corners' bearings about the centre's (sensor frame, wrapped): the extent is
-        # under pi wide from outside the rectangle; from inside its circle, every beam.
-        centre, lo, hi, turns = 0.0, -math.pi, math.pi, 0
-        if distance > radius:
-            centre = math.atan2(cy - py, cx - px) - yaw
-            centre = (centre + math.pi) % (2.0 * math.pi) - math.pi
-            lo, hi, turns = 0.0, 0.0, 1  # the extent may lie a turn either way
-            for k in range(4):
-                d = math.atan2(corners[r, k, 1] - py, corners[r, k, 0] - px) - yaw - centre
-                d = (d + math.pi) % (2.0 * math.pi) - math.pi
-                lo, hi = min(lo, d), max(hi, d)
-        for m in range(-turns, turns + 1):
-            shift = 2.0 * math.pi * m
-            i0 = max(0, int(math.floor((centre + shift + lo - a0) / inc)))
-            i1 = min(n - 1, int(math.ceil((centre + shift + hi - a0) / inc)))
-            for i in range(i0, i1 + 1):
-                dx, dy = math.cos(angles[i] + yaw), math.sin(angles[i] + yaw)
-                for k in range(4):
-                    ax, ay = corners[r, k, 0] - px, corners[r, k, 1] - py
-                    ex = corners[r, (k + 1) % 4, 0] - corners[r, k, 0]
-                    ey = corners[r, (k + 1) % 4, 1] - corners[r, k, 1]
-                    d_cross_e = dx * ey - dy * ex
-                    if d_cross_e == 0.0:
-                        continue  # along the edge: the neighbouring edges meet the beam
-                    t = (ax * ey - ay * ex) / d_cross_e
-                    w = (ax * dy - ay * dx) / d_cross_e
-                    if 0.0 < t < out[i] and 0.0 <= w <= 1.0:
-                        out[i] = t

@@ -86,7 +86,8 @@ class CarView(SimBackend):
     @property
     def collision(self) -> bool:
         """A wall contact (RaceEnv's collision); car contacts follow the race's rule."""
-        return any(c.cause == "wall" for c in self.fleet.contacts(self.index))
+        contacts = self.fleet.contacts(self.index)  # most steps none
+        return bool(contacts) and any(c.cause == "wall" for c in contacts)
 
     def set_vehicle(self, vehicle) -> None:
         self.fleet.set_vehicle(self.index, vehicle)

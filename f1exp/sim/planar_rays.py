@@ -85,6 +85,7 @@ class PlanarRayCaster:
         self.lidar = lidar
         self.beam_tolerance = float(beam_tolerance)
         angles = lidar.angles()
+        self._angles = angles
         self._dirs = np.stack([np.cos(angles), np.sin(angles)])  # beam directions, sensor frame
         # beam i sits at bearing (i - shift) * increment from the heading
         self._inv_inc = 1.0 / lidar.angle_increment
@@ -102,6 +103,22 @@ class PlanarRayCaster:
             self.segments, self.end, self.bounds, self.circles, self._dirs,
             x + lidar.offset * c, y + lidar.offset * s, c, s,
             self._inv_inc, self._shift, self.beam_tolerance, lidar.max_range, out,
+        )  # fmt: skip
+        return out
+
+    def cast_many(self, poses: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+        """(cars, beams): car i's scan from base_link poses[i] over the walls and every box of
+        `boxes` (cars, 4, 2: the cars' bodies) but its own, in one compiled call (a fleet's
+        scans: the per-call cost of a scan and of its lowering, once for all cars)."""
+        poses = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 3)
+        if not np.isfinite(poses).all():
+            raise ValueError(f"LiDAR poses must be finite, got {poses!r}")
+        lidar = self.lidar
+        out = np.full((len(poses), lidar.beams), lidar.max_range)
+        _cast_many(
+            self.segments, self.end, self.bounds, self.circles, self._dirs, self._angles, poses,
+            lidar.offset, self._inv_inc, self._shift, self.beam_tolerance, lidar.max_range,
+            np.ascontiguousarray(boxes, dtype=np.float64), out,
         )  # fmt: skip
         return out
 
@@ -211,3 +228,68 @@ def _cast(segments, end, bounds, circles, dirs, px, py, c, s, inv_inc, shift, to
                     t = a_cross_e / (dirs[0, i] * ey_s - dirs[1, i] * ex_s)  # inf / nan along it
                     if t > 0.0 and t < out[i]:
                         out[i] = t
+
+
+@numba.njit(cache=True, error_model="numpy")
+def lower_to_boxes(out, angles, yaw, px, py, corners, skip):
+    """Lower the scan `out` from (px, py), heading yaw, to its hits on the boxes `corners`
+    (k, 4, 2; vertical, as the walls), all but box `skip` (the scanning car's own; -1: none).
+    Each beam (px, py) + t (cos, sin)(angle + yaw), t > 0, against each edge a + w (b - a),
+    0 <= w <= 1. Only the beams whose angle falls in the rectangle's angular extent seen from
+    the sensor are tested (the beams are evenly spaced: an index window), a few dozen of the
+    1080 for a car ahead."""
+    n = out.shape[0]
+    a0, inc = angles[0], (angles[n - 1] - angles[0]) / (n - 1)
+    reach = out.max()
+    for r in range(corners.shape[0]):
+        if r == skip:
+            continue
+        # Skip a rectangle beyond every beam's current reach (its bounding circle).
+        cx = 0.25 * (corners[r, 0, 0] + corners[r, 1, 0] + corners[r, 2, 0] + corners[r, 3, 0])
+        cy = 0.25 * (corners[r, 0, 1] + corners[r, 1, 1] + corners[r, 2, 1] + corners[r, 3, 1])
+        radius = math.hypot(corners[r, 0, 0] - cx, corners[r, 0, 1] - cy)
+        distance = math.hypot(cx - px, cy - py)
+        if distance - radius >= reach:
+            continue
+        # The corners' bearings about the centre's (sensor frame, wrapped): the extent is
+        # under pi wide from outside the rectangle; from inside its circle, every beam.
+        centre, lo, hi, turns = 0.0, -math.pi, math.pi, 0
+        if distance > radius:
+            centre = math.atan2(cy - py, cx - px) - yaw
+            centre = (centre + math.pi) % (2.0 * math.pi) - math.pi
+            lo, hi, turns = 0.0, 0.0, 1  # the extent may lie a turn either way
+            for k in range(4):
+                d = math.atan2(corners[r, k, 1] - py, corners[r, k, 0] - px) - yaw - centre
+                d = (d + math.pi) % (2.0 * math.pi) - math.pi
+                lo, hi = min(lo, d), max(hi, d)
+        for m in range(-turns, turns + 1):
+            shift = 2.0 * math.pi * m
+            i0 = max(0, int(math.floor((centre + shift + lo - a0) / inc)))
+            i1 = min(n - 1, int(math.ceil((centre + shift + hi - a0) / inc)))
+            for i in range(i0, i1 + 1):
+                dx, dy = math.cos(angles[i] + yaw), math.sin(angles[i] + yaw)
+                for k in range(4):
+                    ax, ay = corners[r, k, 0] - px, corners[r, k, 1] - py
+                    ex = corners[r, (k + 1) % 4, 0] - corners[r, k, 0]
+                    ey = corners[r, (k + 1) % 4, 1] - corners[r, k, 1]
+                    d_cross_e = dx * ey - dy * ex
+                    if d_cross_e == 0.0:
+                        continue  # along the edge: the neighbouring edges meet the beam
+                    t = (ax * ey - ay * ex) / d_cross_e
+                    w = (ax * dy - ay * dx) / d_cross_e
+                    if 0.0 < t < out[i] and 0.0 <= w <= 1.0:
+                        out[i] = t
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _cast_many(segments, end, bounds, circles, dirs, angles, poses, offset, inv_inc, shift,
+               tolerance, max_range, boxes, out):  # fmt: skip
+    """out[i]: the scan from poses[i] over the walls, then over every box but boxes[i]."""
+    for i in range(poses.shape[0]):
+        yaw = poses[i, 2]
+        c, s = math.cos(yaw), math.sin(yaw)
+        px, py = poses[i, 0] + offset * c, poses[i, 1] + offset * s
+        _cast(segments, end, bounds, circles, dirs, px, py, c, s, inv_inc, shift, tolerance,
+              max_range, out[i])  # fmt: skip
+        if boxes.shape[0]:
+            lower_to_boxes(out[i], angles, yaw, px, py, boxes, i)

@@ -3,10 +3,12 @@
 Each car is a SingleTrackBackend twin (its own state and steering delay; walls, caster and
 model shared). Per step every car advances its control period alone (wall contacts as for one
 car), then the footprints are tested against each other at the period's end (f1exp.sim.cars,
-separating axes). The model has no contact forces, so a car at fault in a car-car contact is put
-back at its pose from the start of the step, at rest: it cannot drive through the other car,
-which goes on. (At the period's end only: cars closing faster than a footprint's length per
-control period, 14 m/s at 25 Hz, could pass through each other unseen.)
+separating axes, compiled for all pairs at once). With the planar caster every car's scan, the
+other cars' bodies included, comes from one compiled call per step, made at the first scan
+asked for (PlanarRayCaster.cast_many). The model has no contact forces, so a car at fault in
+a car-car contact is put back at its pose from the start of the step, at rest: it cannot drive
+through the other car, which goes on. (At the period's end only: cars closing faster than a
+footprint's length per control period, 14 m/s at 25 Hz, could pass through each other unseen.)
 """
 
 from __future__ import annotations
@@ -16,8 +18,16 @@ from collections.abc import Sequence
 import numpy as np
 
 from f1exp.sim.base import CarState
-from f1exp.sim.cars import Contact, car_contacts, footprint_corners, lower_to_rectangles
+from f1exp.sim.cars import (
+    Contact,
+    body_numbers,
+    contacts_from_codes,
+    fleet_contacts,
+    footprint_corners,
+    lower_to_rectangles,
+)
 from f1exp.sim.fleet import Fleet
+from f1exp.sim.planar_rays import PlanarRayCaster
 from f1exp.sim.single_track import SingleTrackBackend
 
 
@@ -26,10 +36,13 @@ class SingleTrackCars(Fleet):
         self.cars = [first, *(first.twin() for _ in range(count - 1))]
         self.count, self.control_dt = count, first.control_dt
         self.footprint = first.vehicle.footprint
+        self._body = body_numbers(self.footprint)
         self.lidar = first.rays.lidar
         self._angles = self.lidar.angles()
         self._contacts: list[list[Contact]] = [[] for _ in self.cars]
         self.fault_speed = float(fault_speed)
+        self._batched = isinstance(first.rays, PlanarRayCaster)  # else one cast per car
+        self._scans: np.ndarray | None = None  # this step's, cast at the first scan() call
 
     def reset(self, poses: Sequence, speeds: Sequence[float] | None = None) -> list[CarState]:
         speeds = [0.0] * self.count if speeds is None else list(speeds)
@@ -53,6 +66,11 @@ class SingleTrackCars(Fleet):
         return states
 
     def scan(self, car: int) -> np.ndarray:
+        if self._batched:
+            if self._scans is None:
+                poses = [backend.base_link() for backend in self.cars]
+                self._scans = self.cars[0].rays.cast_many(poses, self._corners)
+            return self._scans[car].copy()  # the caller's to keep or change
         backend = self.cars[car]
         pose = backend.base_link()
         ranges = backend.rays.cast(pose)
@@ -68,11 +86,14 @@ class SingleTrackCars(Fleet):
         self.cars[car].set_vehicle(vehicle)
 
     def _find_contacts(self, states: list[CarState]) -> list[list[Contact]]:
+        self._scans = None  # the cars moved
         poses = np.array([(s.x, s.y, s.yaw) for s in states])
-        self._corners = footprint_corners(self.footprint, poses)  # the scans' too
-        found = car_contacts(
-            self.footprint, poses, [s.speed for s in states], self.fault_speed, self._corners
+        speeds = np.array([s.speed for s in states])
+        # the footprints are the scans' boxes too
+        self._corners, codes, touching = fleet_contacts(
+            poses, speeds, *self._body, self.fault_speed
         )
+        found = contacts_from_codes(codes, touching)
         for car, hits in zip(self.cars, found, strict=True):
             if car.collision:
                 hits.insert(0, Contact("wall"))

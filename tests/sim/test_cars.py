@@ -140,3 +140,34 @@ def test_the_beam_window_misses_no_hit_of_the_full_loop():
         got = lower_to_rectangles(walls.copy(), lidar, pose, boxes, skip=1)
         want = every_beam_every_edge(walls, lidar, pose, boxes[[0, 2]])
         np.testing.assert_allclose(got, want, atol=1e-9)
+
+
+def test_a_fleets_scans_in_one_call_equal_each_cars_scan_and_lowering():
+    # PlanarRayCaster.cast_many (the single-track fleet's scans): walls, then every other car's
+    # box, bit for bit the one-car cast followed by the plain every-edge lowering.
+    from hydra.utils import instantiate
+
+    from f1exp.config import group_option
+    from f1exp.sim.planar_rays import PlanarRayCaster
+
+    track = instantiate(group_option("track", "oval"))
+    lidar = LidarSensor(beams=1080, fov=4.7, max_range=30.0, min_range=0.06, noise_std=0.0,
+                        offset=0.275)  # fmt: skip
+    rays = PlanarRayCaster([track.left_wall, track.right_wall], lidar)
+    rng = np.random.default_rng(3)
+    hits = 0
+    for _ in range(20):
+        s = rng.uniform(0.0, track.length)
+        # three cars within a few metres of each other: the others' bodies are in every scan
+        poses = track.pose_at(s + rng.uniform(0.0, 3.0, 3), rng.uniform(-0.5, 0.5, 3))
+        boxes = footprint_corners(BODY, poses)
+        got = rays.cast_many(poses, boxes)
+        for i, pose in enumerate(poses):
+            walls = rays.cast(pose)
+            others = boxes[[k for k in range(3) if k != i]]
+            want = every_beam_every_edge(walls, lidar, pose, others)
+            np.testing.assert_allclose(got[i], want, atol=1e-9)
+            hits += np.count_nonzero(want < walls)
+    assert hits > 0  # the other cars were seen
+    with np.testing.assert_raises_regex(ValueError, "LiDAR poses must be finite"):
+        rays.cast_many(np.array([[0.0, np.nan, 0.0]]), boxes[:1])
