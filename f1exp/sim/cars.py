@@ -170,17 +170,25 @@ def lower_to_rectangles(
     lidar,
     pose,
     corners: np.ndarray,
-    angles: np.ndarray | None = None,
+    directions: np.ndarray | None = None,
     skip: int = -1,
 ) -> np.ndarray:
     """`ranges` (m, one per beam of `lidar` from the sensor at base_link pose [x, y, yaw])
     lowered in place to each beam's nearest hit on the rectangles `corners` (k, 4, 2), but
-    rectangle `skip` (the scanning car's own, when `corners` holds every car's)."""
+    rectangle `skip` (the scanning car's own, when `corners` holds every car's); `directions`:
+    beam_directions(lidar), if the caller keeps it."""
     if len(corners) == 0:
         return ranges
     x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
-    angles = lidar.angles() if angles is None else angles
+    directions = beam_directions(lidar) if directions is None else directions
     px, py = x + lidar.offset * math.cos(yaw), y + lidar.offset * math.sin(yaw)
     boxes = np.ascontiguousarray(corners, dtype=np.float64)
-    lower_to_boxes(ranges, angles, yaw, px, py, boxes, skip)
+    a0, inc = -0.5 * lidar.fov, lidar.angle_increment
+    lower_to_boxes(ranges, directions, a0, inc, yaw, px, py, boxes, skip)
     return ranges
+
+
+def beam_directions(lidar) -> np.ndarray:
+    """(2, beams): each beam's unit direction in the sensor frame."""
+    angles = lidar.angles()
+    return np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)]))

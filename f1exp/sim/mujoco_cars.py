@@ -30,6 +30,7 @@ from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState
 from f1exp.sim.cars import (
     Contact,
+    beam_directions,
     contact_reach,
     drives_into,
     footprint_corners,
@@ -155,7 +156,7 @@ class MujocoCars(Fleet):
         # planar: the other cars' boxes cast in 2-D, as the walls (exact, tenfold faster than
         # mj_multiRay, which visits every wall geom of this model per ray)
         self._planar = lidar_caster == "planar"
-        self._angles = lidar.angles()
+        self._directions = beam_directions(lidar)
         self._group = np.zeros(6, np.uint8)
         self._group[CAR_BODY_GROUP] = 1
         angles = lidar.angles()
@@ -233,7 +234,7 @@ class MujocoCars(Fleet):
         if self.count == 1:
             return ranges
         if self._planar:
-            return lower_to_rectangles(ranges, self.lidar, pose, self._boxes, self._angles, car)
+            return lower_to_rectangles(ranges, self.lidar, pose, self._boxes, self._directions, car)
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         point = np.array([x + self.lidar.offset * c, y + self.lidar.offset * s, self.lidar_height])

@@ -85,7 +85,6 @@ class PlanarRayCaster:
         self.lidar = lidar
         self.beam_tolerance = float(beam_tolerance)
         angles = lidar.angles()
-        self._angles = angles
         self._dirs = np.stack([np.cos(angles), np.sin(angles)])  # beam directions, sensor frame
         # beam i sits at bearing (i - shift) * increment from the heading
         self._inv_inc = 1.0 / lidar.angle_increment
@@ -116,7 +115,8 @@ class PlanarRayCaster:
         lidar = self.lidar
         out = np.full((len(poses), lidar.beams), lidar.max_range)
         _cast_many(
-            self.segments, self.end, self.bounds, self.circles, self._dirs, self._angles, poses,
+            self.segments, self.end, self.bounds, self.circles, self._dirs,
+            -0.5 * lidar.fov, lidar.angle_increment, poses,
             lidar.offset, self._inv_inc, self._shift, self.beam_tolerance, lidar.max_range,
             np.ascontiguousarray(boxes, dtype=np.float64), out,
         )  # fmt: skip
@@ -231,58 +231,71 @@ def _cast(segments, end, bounds, circles, dirs, px, py, c, s, inv_inc, shift, to
 
 
 @numba.njit(cache=True, error_model="numpy")
-def lower_to_boxes(out, angles, yaw, px, py, corners, skip):
-    """Lower the scan `out` from (px, py), heading yaw, to its hits on the boxes `corners`
-    (k, 4, 2; vertical, as the walls), all but box `skip` (the scanning car's own; -1: none).
-    Each beam (px, py) + t (cos, sin)(angle + yaw), t > 0, against each edge a + w (b - a),
-    0 <= w <= 1. Only the beams whose angle falls in the rectangle's angular extent seen from
-    the sensor are tested (the beams are evenly spaced: an index window), a few dozen of the
-    1080 for a car ahead."""
+def lower_to_boxes(out, dirs, a0, inc, yaw, px, py, corners, skip):
+    """Lower the scan `out` (beam i at bearing a0 + i inc from the heading, direction
+    dirs[:, i] in the sensor frame) from (px, py), heading yaw, to its hits on the boxes
+    `corners` (k, 4, 2, corners in order round the edge; vertical, as the walls), all but box
+    `skip` (the scanning car's own; -1: none). In the sensor frame each beam t d, t > 0, meets
+    an edge a + w e, 0 <= w <= 1, at t = (a x e) / (d x e). Only the beams whose bearing falls
+    in the box's angular extent seen from the sensor are tried (an index window: a few dozen
+    of the 1080 for a car ahead), and from outside a box only its edges that face the sensor
+    (a beam enters a convex box through one of those first)."""
     n = out.shape[0]
-    a0, inc = angles[0], (angles[n - 1] - angles[0]) / (n - 1)
     reach = out.max()
+    c, s = math.cos(yaw), math.sin(yaw)
+    q = np.empty((4, 2))  # the box's corners in the sensor frame
     for r in range(corners.shape[0]):
         if r == skip:
             continue
-        # Skip a rectangle beyond every beam's current reach (its bounding circle).
-        cx = 0.25 * (corners[r, 0, 0] + corners[r, 1, 0] + corners[r, 2, 0] + corners[r, 3, 0])
-        cy = 0.25 * (corners[r, 0, 1] + corners[r, 1, 1] + corners[r, 2, 1] + corners[r, 3, 1])
-        radius = math.hypot(corners[r, 0, 0] - cx, corners[r, 0, 1] - cy)
-        distance = math.hypot(cx - px, cy - py)
+        for k in range(4):
+            wx, wy = corners[r, k, 0] - px, corners[r, k, 1] - py
+            q[k, 0], q[k, 1] = c * wx + s * wy, c * wy - s * wx
+        # Skip a box beyond every beam's current reach (its bounding circle).
+        cx = 0.25 * (q[0, 0] + q[1, 0] + q[2, 0] + q[3, 0])
+        cy = 0.25 * (q[0, 1] + q[1, 1] + q[2, 1] + q[3, 1])
+        radius = math.hypot(q[0, 0] - cx, q[0, 1] - cy)
+        distance = math.hypot(cx, cy)
         if distance - radius >= reach:
             continue
-        # The corners' bearings about the centre's (sensor frame, wrapped): the extent is
-        # under pi wide from outside the rectangle; from inside its circle, every beam.
-        centre, lo, hi, turns = 0.0, -math.pi, math.pi, 0
+        # The corners' bearings about the centre's (wrapped): the extent is under pi wide
+        # from outside the box; from inside its circle, every beam and every edge.
+        centre, lo, hi, turns, outside = 0.0, -math.pi, math.pi, 0, False
         if distance > radius:
-            centre = math.atan2(cy - py, cx - px) - yaw
-            centre = (centre + math.pi) % (2.0 * math.pi) - math.pi
-            lo, hi, turns = 0.0, 0.0, 1  # the extent may lie a turn either way
+            centre, lo, hi, turns, outside = math.atan2(cy, cx), 0.0, 0.0, 1, True
             for k in range(4):
-                d = math.atan2(corners[r, k, 1] - py, corners[r, k, 0] - px) - yaw - centre
+                d = math.atan2(q[k, 1], q[k, 0]) - centre
                 d = (d + math.pi) % (2.0 * math.pi) - math.pi
                 lo, hi = min(lo, d), max(hi, d)
-        for m in range(-turns, turns + 1):
-            shift = 2.0 * math.pi * m
-            i0 = max(0, int(math.floor((centre + shift + lo - a0) / inc)))
-            i1 = min(n - 1, int(math.ceil((centre + shift + hi - a0) / inc)))
-            for i in range(i0, i1 + 1):
-                dx, dy = math.cos(angles[i] + yaw), math.sin(angles[i] + yaw)
-                for k in range(4):
-                    ax, ay = corners[r, k, 0] - px, corners[r, k, 1] - py
-                    ex = corners[r, (k + 1) % 4, 0] - corners[r, k, 0]
-                    ey = corners[r, (k + 1) % 4, 1] - corners[r, k, 1]
+        # +1 counter-clockwise, -1 clockwise: the inner side of every edge
+        turn = (
+            1.0
+            if (q[1, 0] - q[0, 0]) * (q[2, 1] - q[1, 1])
+            >= (q[1, 1] - q[0, 1]) * (q[2, 0] - q[1, 0])
+            else -1.0
+        )
+        for k in range(4):
+            ax, ay = q[k, 0], q[k, 1]
+            ex, ey = q[(k + 1) % 4, 0] - ax, q[(k + 1) % 4, 1] - ay
+            a_cross_e = ax * ey - ay * ex  # > 0: the sensor left of the edge
+            if outside and turn * a_cross_e >= 0.0:
+                continue  # the sensor on the edge's inner side: it faces away
+            for m in range(-turns, turns + 1):
+                shift = 2.0 * math.pi * m
+                i0 = max(0, int(math.floor((centre + shift + lo - a0) / inc)))
+                i1 = min(n - 1, int(math.ceil((centre + shift + hi - a0) / inc)))
+                for i in range(i0, i1 + 1):
+                    dx, dy = dirs[0, i], dirs[1, i]
                     d_cross_e = dx * ey - dy * ex
                     if d_cross_e == 0.0:
                         continue  # along the edge: the neighbouring edges meet the beam
-                    t = (ax * ey - ay * ex) / d_cross_e
+                    t = a_cross_e / d_cross_e
                     w = (ax * dy - ay * dx) / d_cross_e
                     if 0.0 < t < out[i] and 0.0 <= w <= 1.0:
                         out[i] = t
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _cast_many(segments, end, bounds, circles, dirs, angles, poses, offset, inv_inc, shift,
+def _cast_many(segments, end, bounds, circles, dirs, a0, inc, poses, offset, inv_inc, shift,
                tolerance, max_range, boxes, out):  # fmt: skip
     """out[i]: the scan from poses[i] over the walls, then over every box but boxes[i]."""
     for i in range(poses.shape[0]):
@@ -292,4 +305,4 @@ def _cast_many(segments, end, bounds, circles, dirs, angles, poses, offset, inv_
         _cast(segments, end, bounds, circles, dirs, px, py, c, s, inv_inc, shift, tolerance,
               max_range, out[i])  # fmt: skip
         if boxes.shape[0]:
-            lower_to_boxes(out[i], angles, yaw, px, py, boxes, i)
+            lower_to_boxes(out[i], dirs, a0, inc, yaw, px, py, boxes, i)

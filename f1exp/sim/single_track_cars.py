@@ -20,6 +20,7 @@ import numpy as np
 from f1exp.sim.base import CarState
 from f1exp.sim.cars import (
     Contact,
+    beam_directions,
     body_numbers,
     contacts_from_codes,
     fleet_contacts,
@@ -38,7 +39,7 @@ class SingleTrackCars(Fleet):
         self.footprint = first.vehicle.footprint
         self._body = body_numbers(self.footprint)
         self.lidar = first.rays.lidar
-        self._angles = self.lidar.angles()
+        self._directions = beam_directions(self.lidar)
         self._contacts: list[list[Contact]] = [[] for _ in self.cars]
         self.fault_speed = float(fault_speed)
         self._batched = isinstance(first.rays, PlanarRayCaster)  # else one cast per car
@@ -74,7 +75,7 @@ class SingleTrackCars(Fleet):
         backend = self.cars[car]
         pose = backend.base_link()
         ranges = backend.rays.cast(pose)
-        return lower_to_rectangles(ranges, self.lidar, pose, self._corners, self._angles, car)
+        return lower_to_rectangles(ranges, self.lidar, pose, self._corners, self._directions, car)
 
     def state(self, car: int) -> CarState:
         return self.cars[car].state

@@ -140,6 +140,10 @@ def test_the_beam_window_misses_no_hit_of_the_full_loop():
         got = lower_to_rectangles(walls.copy(), lidar, pose, boxes, skip=1)
         want = every_beam_every_edge(walls, lidar, pose, boxes[[0, 2]])
         np.testing.assert_allclose(got, want, atol=1e-9)
+        # corners given clockwise: the same hits (the edges that face the sensor are found
+        # from the order, whichever it is)
+        got = lower_to_rectangles(walls.copy(), lidar, pose, boxes[:, ::-1], skip=1)
+        np.testing.assert_allclose(got, want, atol=1e-9)
 
 
 def test_a_fleets_scans_in_one_call_equal_each_cars_scan_and_lowering():
