@@ -14,7 +14,8 @@ backend's does. The bodies push each other as MuJoCo's contacts do.
 
 LiDAR: the walls through the configured caster (as for one car), then the other cars' body
 boxes, never the own car's: with `lidar_caster=planar` cast exactly in 2-D on the boxes at
-their geoms' current poses (f1exp.sim.cars), with `mujoco` by mj_multiRay against the body boxes
+their geoms' current poses, every car's scan in one compiled call per step
+(PlanarRayCaster.cast_many), with `mujoco` by mj_multiRay against the body boxes
 alone (CAR_BODY_GROUP, static geoms skipped, the own chassis excluded) at the LiDAR's height.
 """
 
@@ -30,11 +31,9 @@ from f1exp.sensors.lidar import LidarSensor
 from f1exp.sim.base import CarState
 from f1exp.sim.cars import (
     Contact,
-    beam_directions,
     contact_reach,
     drives_into,
     footprint_corners,
-    lower_to_rectangles,
 )
 from f1exp.sim.fleet import Fleet
 from f1exp.sim.lidar_casters import build_caster
@@ -156,7 +155,7 @@ class MujocoCars(Fleet):
         # planar: the other cars' boxes cast in 2-D, as the walls (exact, tenfold faster than
         # mj_multiRay, which visits every wall geom of this model per ray)
         self._planar = lidar_caster == "planar"
-        self._directions = beam_directions(lidar)
+        self._scans: np.ndarray | None = None
         self._group = np.zeros(6, np.uint8)
         self._group[CAR_BODY_GROUP] = 1
         angles = lidar.angles()
@@ -229,12 +228,15 @@ class MujocoCars(Fleet):
         return [self.state(i) for i in range(self.count)]
 
     def scan(self, car: int) -> np.ndarray:
+        if self._planar and self.count > 1:  # every car's scan in one compiled call per step
+            if self._scans is None:
+                poses = [self._pose(k) for k in range(self.count)]
+                self._scans = self._walls.cast_many(poses, self._boxes)
+            return self._scans[car].copy()  # the caller's to keep or change
         pose = self._pose(car)
         ranges = self._walls.cast(pose)
         if self.count == 1:
             return ranges
-        if self._planar:
-            return lower_to_rectangles(ranges, self.lidar, pose, self._boxes, self._directions, car)
         x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
         point = np.array([x + self.lidar.offset * c, y + self.lidar.offset * s, self.lidar_height])
@@ -258,6 +260,7 @@ class MujocoCars(Fleet):
         the footprint at base_link (car_mjcf places it there, and the chassis only yaws, so it
         stands upright across the LiDAR's height)."""
         self._boxes = footprint_corners(self.footprint, self._qpos[self._pose_adr])
+        self._scans = None  # this state's, cast at the first scan() call (planar)
 
     def state(self, car: int) -> CarState:
         c, qpos, qvel = self.cars[car], self._qpos, self._qvel
