@@ -1,6 +1,6 @@
 """The DreamerV3 weights shipped in experiments/results/ (the generalist, its head-to-head
-fine-tune and that one's MuJoCo fine-tune, all under the generalist's contract) load and drive as
-the README says."""
+fine-tune, that one's MuJoCo fine-tune and that one's fine-tune on both simulators, all under
+the generalist's contract) load and drive as the README says."""
 
 from pathlib import Path
 
@@ -13,7 +13,8 @@ from f1exp.config import REPO_ROOT, compose
 
 RESULTS = Path(REPO_ROOT) / "experiments" / "results"
 SHIPPED = [
-    RESULTS / name / "agent.pt" for name in ("generalist", "head_to_head", "head_to_head_mujoco")
+    RESULTS / name / "agent.pt"
+    for name in ("generalist", "head_to_head", "head_to_head_mujoco", "sim_mix")
 ]
 
 
