@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import partial
 
 import numba
 import numpy as np
@@ -67,8 +66,8 @@ def _corners(poses, hl, hw, ahead):
 def rectangles_touch(a: np.ndarray, b: np.ndarray) -> bool:
     """Whether two rectangles (4, 2 corners each, in order round the edge) touch or overlap:
     no edge normal of either separates their shadows by more than zero."""
-    as_corners = partial(np.ascontiguousarray, dtype=np.float64)
-    return bool(_touch(as_corners(a), as_corners(b)))
+    a, b = (np.ascontiguousarray(r, dtype=np.float64) for r in (a, b))
+    return bool(_touch(a, b))
 
 
 @numba.njit(cache=True)
@@ -129,7 +128,7 @@ def contacts_from_codes(codes: np.ndarray, touching: int) -> list[list[Contact]]
     return found
 
 
-TOUCHING, AT_FAULT = 1, 2  # _contact_codes' entries (0: apart)
+TOUCHING, AT_FAULT = 1, 2  # fleet_contacts' codes (0: apart)
 
 
 @numba.njit(cache=True)

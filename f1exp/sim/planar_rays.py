@@ -29,6 +29,9 @@ segments in 54 chunks) against 39 us for the plain loop over every segment it re
 10 us against 24 us on the oval. Before the compiled loop, the same algorithm in numpy took
 0.32 ms on Spielberg (the per-call overhead of about 50 array operations), and the two-pass
 mj_multiRay (`sim.lidar_caster=mujoco`) 0.71 ms.
+Other cars' bodies: `lower_to_boxes` lowers a scan to its hits on boxes (a fleet's footprints,
+vertical as the walls), exact in 2-D; `PlanarRayCaster.cast_many` casts every car of a fleet,
+walls then the other cars' boxes, in one compiled call.
 The compiled code is cached beside this file (numba `cache=True`): the first scan on a fresh
 checkout compiles for about 2 s, later processes load it.
 """
