@@ -8,7 +8,8 @@ num_envs: 4
 start_mode: random       # env.start.mode of the training envs (evaluation starts as eval.start says)
 workers: none            # none: envs in this process; process: one worker process per env
 # null: every env runs `sim`; a list of conf/sim/ options ([single_track, mujoco]): env i runs
-# sims[i % len], and the periodic evaluation drives each track on each (f1exp/training/sim_mix.py)
+# sims[i % len] (a name listed twice gets twice the envs), and the periodic evaluation drives each
+# track on each listed simulator once (f1exp/training/sim_mix.py)
 sims: null
 worker_timeout: 60.0     # s a worker may take for one step or reset before it counts as hung
 torch_threads: auto      # auto = the cores this process may use, divided among the sweep's jobs

@@ -6,7 +6,8 @@ option (e.g. `oval`), `NAME@SEED` for a seeded option with track.seed=SEED (held
 tracks: `generator@2147483648`; training draws its per-episode seeds below 2**31), or `csv:PATH`
 for a centerline file. Evaluation runs the nominal car and sensor (randomize=none): the figure
 that selects best.pt must not depend on the episode's draw. With `trainer.sims` every track is
-driven on every simulator of the list, logged as `eval_TRACK@SIM/*` past the first.
+driven on every simulator of the list (once each, however often it is listed), logged as
+`eval_TRACK@SIM/*` past the first.
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ class PeriodicEvaluator:
         base.env.max_laps = int(ev.laps)
         self.envs = {}
         self.video = bool(ev.video)  # the first track's episodes as GIFs (in memory)
-        sims = sim_names(cfg)
+        sims = list(dict.fromkeys(sim_names(cfg)))  # a name listed twice is driven once
         for name in ev.tracks:
             c = base.copy()
             c.track = track_config(str(name), cfg)

@@ -3,7 +3,9 @@
 `trainer.sims: [single_track, mujoco]` gives training env i the simulator `sims[i % len(sims)]`
 (so 4 envs are 2 and 2) and has the periodic evaluation drive every track on every simulator of
 the list, best.pt chosen on all of them together: one policy for both car models, rather than
-one fine-tuned on each that forgets the other. null (the default): every env runs `sim`.
+one fine-tuned on each that forgets the other. A name listed twice gets twice the training envs
+(`[mujoco, single_track, mujoco, mujoco]`: 3 of 4 on MuJoCo) and is evaluated once. null (the
+default): every env runs `sim`.
 
 A listed simulator whose config has the same `_target_` as `sim` is `sim` itself, with every
 override the command line gave it; the others are their conf/sim/ option as composed (their

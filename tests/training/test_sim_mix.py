@@ -24,6 +24,11 @@ def test_env_i_runs_the_i_th_sim_round_robin():
     assert [c.sim._target_ for c in env_configs(cfg, 4)] == [ST, MJ, ST, MJ]
 
 
+def test_a_sim_listed_twice_gets_twice_the_envs():
+    cfg = compose(["sim=mujoco", "trainer.sims=[mujoco,single_track,mujoco,mujoco]"])
+    assert [c.sim._target_ for c in env_configs(cfg, 4)] == [MJ, ST, MJ, MJ]
+
+
 def test_the_listed_sim_that_is_sim_keeps_its_overrides_and_the_preset_tunes_the_other():
     cfg = compose(
         [
@@ -72,3 +77,11 @@ def test_periodic_evaluation_drives_each_track_on_each_sim():
     evaluator = PeriodicEvaluator(cfg, learner=None, run_dir=None)
     kinds = {name: type(env.unwrapped.sim) for name, env in evaluator.envs.items()}
     assert kinds == {"train": MujocoBackend, "train@single_track": SingleTrackBackend}
+
+
+def test_periodic_evaluation_drives_a_sim_listed_twice_once():
+    cfg = compose(
+        ["track=oval", "trainer.sims=[mujoco,single_track,mujoco]", "trainer.eval.tracks=[train]"]
+    )
+    evaluator = PeriodicEvaluator(cfg, learner=None, run_dir=None)
+    assert list(evaluator.envs) == ["train", "train@single_track"]
