@@ -98,37 +98,35 @@ class MultiCarEnv(ParallelEnv):
         return observations, infos
 
     def step(self, actions: dict[str, Any]):
-        missing = [a for a in self.agents if a not in actions]
+        agents, index = self.agents, self._index
+        missing = [a for a in agents if a not in actions]
         if missing:
             raise ValueError(f"step needs an action for every car still racing, missing {missing}")
-        racing = [agent in self.agents for agent in self.possible_agents]  # before the step
-        chosen, commands = {}, []
-        for agent, seat in zip(self.possible_agents, self.seats, strict=True):
-            if agent in self.agents:
-                chosen[agent], command = seat._command(actions[agent])
-            else:
-                command = (0.0, 0.0)  # out of the race: stands where it stopped
-            commands.append(command)
+        racing = [False] * len(self.seats)  # before the step
+        commands = [(0.0, 0.0)] * len(self.seats)  # out of the race: stands where it stopped
+        chosen = {}
+        for agent in agents:
+            k = index[agent]
+            racing[k] = True
+            chosen[agent], commands[k] = self.seats[k]._command(actions[agent])
         states = self.fleet.step(commands)
-        out = ({}, {}, {}, {}, {})
-        for agent in self.agents:
-            k = self._index[agent]
-            results = self.seats[k]._stepped(states[k], chosen[agent])
-            for part, value in zip(out, results, strict=True):
-                part[agent] = value
-        observations, rewards, terminations, truncations, infos = out
-        faults = [self._at_fault(k) for k in range(len(self.seats))]
-        for agent in self.agents:
-            if faults[self._index[agent]]:
+        observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
+        for agent in agents:
+            k = index[agent]
+            obs, rewards[agent], end, cut, info = self.seats[k]._stepped(states[k], chosen[agent])
+            observations[agent], infos[agent] = obs, info
+            if self.fleet.at_fault(k):
                 if self.rules.contact == "end":
-                    terminations[agent], truncations[agent] = True, False
+                    end, cut = True, False
                 elif self.rules.contact == "penalty":
                     rewards[agent] -= self.rules.contact_penalty
-                    infos[agent]["reward_terms"]["car_contact"] = -self.rules.contact_penalty
+                    info["reward_terms"]["car_contact"] = -self.rules.contact_penalty
+            terminations[agent], truncations[agent] = end, cut
         if self.pays_race_terms:
+            faults = [self.fleet.at_fault(k) for k in range(len(self.seats))]
             self._pay_race_terms(racing, faults, rewards, infos)
         self._add_race_info(infos)
-        self.agents = [a for a in self.agents if not (terminations[a] or truncations[a])]
+        self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
         return observations, rewards, terminations, truncations, infos
 
     def render(self):
@@ -184,10 +182,6 @@ class MultiCarEnv(ParallelEnv):
             total, parts = self.seats[k].reward.race(step)
             rewards[agent] += total
             infos[agent]["reward_terms"].update(parts)
-
-    def _at_fault(self, k: int) -> bool:
-        contacts = self.fleet.contacts(k)  # most steps none
-        return bool(contacts) and any(c.cause == "car" and c.at_fault for c in contacts)
 
     def _add_race_info(self, infos: dict[str, dict]) -> None:
         positions = race_order([seat.laps.progress for seat in self.seats])

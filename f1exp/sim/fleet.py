@@ -47,6 +47,16 @@ class Fleet(ABC):
     def contacts(self, car: int) -> list[Contact]:
         """Car i's contacts during the last step (or at the reset)."""
 
+    # The two questions the env asks of every car every step (most steps: no contact at all);
+    # a fleet that keeps its contacts may answer them without building the list.
+    def wall_contact(self, car: int) -> bool:
+        """Whether car i touched a wall during the last step (RaceEnv's collision)."""
+        return any(c.cause == "wall" for c in self.contacts(car))
+
+    def at_fault(self, car: int) -> bool:
+        """Whether car i caused a car-car contact during the last step (the race's rule)."""
+        return any(c.cause == "car" and c.at_fault for c in self.contacts(car))
+
     def set_vehicle(self, car: int, vehicle) -> None:
         """Car i drives a car with these VehicleParams from now on (domain randomisation)."""
         raise ValueError(
@@ -86,8 +96,7 @@ class CarView(SimBackend):
     @property
     def collision(self) -> bool:
         """A wall contact (RaceEnv's collision); car contacts follow the race's rule."""
-        contacts = self.fleet.contacts(self.index)  # most steps none
-        return bool(contacts) and any(c.cause == "wall" for c in contacts)
+        return self.fleet.wall_contact(self.index)
 
     def set_vehicle(self, vehicle) -> None:
         self.fleet.set_vehicle(self.index, vehicle)

@@ -161,6 +161,7 @@ class MujocoCars(Fleet):
         angles = lidar.angles()
         self._cos, self._sin = np.cos(angles), np.sin(angles)
         self._contacts: list[list[Contact]] = [[] for _ in self.cars]
+        self._walls_hit, self._faults = [False] * self.count, [False] * self.count
 
     # -- Fleet -------------------------------------------------------------------------------------
 
@@ -280,6 +281,12 @@ class MujocoCars(Fleet):
     def contacts(self, car: int) -> list[Contact]:
         return list(self._contacts[car])
 
+    def wall_contact(self, car: int) -> bool:
+        return self._walls_hit[car]
+
+    def at_fault(self, car: int) -> bool:
+        return self._faults[car]
+
     # -- helpers --------------------------------------------------------------------------------
 
     def _pose(self, car: int) -> tuple[float, float, float]:
@@ -339,12 +346,15 @@ class MujocoCars(Fleet):
         return drives_into(centre, velocity, other_centre, self.fault_speed)
 
     def _report(self, walls: set[int], faults: dict) -> list[list[Contact]]:
-        found: list[list[Contact]] = [
-            [Contact("wall")] if k in walls else [] for k in range(self.count)
-        ]
+        """Each car's Contact list; keeps the answers of wall_contact and at_fault."""
+        self._walls_hit = [k in walls for k in range(self.count)]
+        self._faults = [False] * self.count
+        found: list[list[Contact]] = [[Contact("wall")] if hit else [] for hit in self._walls_hit]
         for (i, j), (fault_i, fault_j) in sorted(faults.items()):
             found[i].append(Contact("car", j, fault_i))
             found[j].append(Contact("car", i, fault_j))
+            self._faults[i] |= fault_i
+            self._faults[j] |= fault_j
         return found
 
     def _limit_drive_force(self, c: _Car) -> None:

@@ -19,6 +19,7 @@ import numpy as np
 
 from f1exp.sim.base import CarState
 from f1exp.sim.cars import (
+    AT_FAULT,
     Contact,
     beam_directions,
     body_numbers,
@@ -41,6 +42,8 @@ class SingleTrackCars(Fleet):
         self.lidar = first.rays.lidar
         self._directions = beam_directions(self.lidar)
         self._contacts: list[list[Contact]] = [[] for _ in self.cars]
+        self._none = [False] * count  # no car at fault: most steps
+        self._faults = self._none
         self.fault_speed = float(fault_speed)
         self._batched = isinstance(first.rays, PlanarRayCaster)  # else one cast per car
         self._scans: np.ndarray | None = None  # this step's, cast at the first scan() call
@@ -59,8 +62,8 @@ class SingleTrackCars(Fleet):
         before = [car.model_state for car in self.cars]
         states = [car.step(*c) for car, c in zip(self.cars, commands, strict=True)]
         self._contacts = self._find_contacts(states)
-        for i, found in enumerate(self._contacts):
-            if any(c.cause == "car" and c.at_fault for c in found):
+        for i, fault in enumerate(self._faults):
+            if fault:
                 self.cars[i].halt(before[i])
                 states[i] = self.cars[i].state
                 self._corners[i] = footprint_corners(self.footprint, states[i].pose)[0]
@@ -83,6 +86,12 @@ class SingleTrackCars(Fleet):
     def contacts(self, car: int) -> list[Contact]:
         return list(self._contacts[car])
 
+    def wall_contact(self, car: int) -> bool:
+        return self.cars[car].collision
+
+    def at_fault(self, car: int) -> bool:
+        return self._faults[car]
+
     def set_vehicle(self, car: int, vehicle) -> None:
         self.cars[car].set_vehicle(vehicle)
 
@@ -94,6 +103,7 @@ class SingleTrackCars(Fleet):
         self._corners, codes, touching = fleet_contacts(
             poses, speeds, *self._body, self.fault_speed
         )
+        self._faults = (codes == AT_FAULT).any(axis=1).tolist() if touching else self._none
         found = contacts_from_codes(codes, touching)
         for car, hits in zip(self.cars, found, strict=True):
             if car.collision:
