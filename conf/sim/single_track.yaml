@@ -13,6 +13,10 @@ control_dt: 0.04         # s per env step (25 Hz), a whole multiple of dt
 # sim_tuning.single_track.kinematic_below: a key only this backend reads, so that the preset
 # still composes with sim=mujoco (a sim.* key would reach MujocoBackend as an unknown argument)
 kinematic_below: ${oc.select:sim_tuning.single_track.kinematic_below,0.5}
+# linear: CommonRoad's and f1tenth_gym's tyres, lateral force proportional to slip without bound
+# (the car corners at any lateral acceleration); saturating: each axle's force capped at
+# mu x its load, lateral acceleration at most mu g as on a real car (f1exp/sim/dynamics.py)
+tyres: linear
 steer_delay_steps: 2     # physics steps the steering target is delayed (f1tenth_gym's buffer)
 steering:
   controller: deadbeat   # deadbeat (full rate, lands on the target) | bang_bang (f1tenth_gym)

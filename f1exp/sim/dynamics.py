@@ -19,6 +19,14 @@ beta_hat, f1tenth_gym mixes in the state's beta), so the ST model takes over at 
 with consistent values. The kinematic form at the CoG moves the rear axle exactly as the
 rear-axle kinematic model: it turns on radius L / tan(delta).
 
+Tyres (`tyres`): `linear` is CommonRoad's and f1tenth_gym's: each axle's lateral force is
+mu F_z C_S alpha (F_z its normal load, alpha its slip angle) however large alpha grows, so a car
+can corner at any lateral acceleration the steering asks for (at 7 m/s: well beyond mu g).
+`saturating` caps each axle's force at mu F_z (C_S alpha clipped to [-1, 1]: past about 12
+degrees of slip for the F1TENTH car the axle slides), which bounds the lateral acceleration by
+mu g as friction does; below the cap the two are the same model. Not modelled either way: the
+friction circle (braking or driving force taking from the lateral capacity).
+
 The right-hand sides and the RK4 step are compiled with numba (as f1tenth_gym compiles its
 model; cached beside this file, `cache=True`) on plain floats: at 7 states numpy arrays cost more
 per operation than the arithmetic, and interpreted Python made RK4 a third of the env step.
@@ -36,16 +44,22 @@ from f1exp.sim.vehicle import VehicleParams
 GRAVITY = 9.81  # m/s^2, the value of CommonRoad's and f1tenth_gym's published test numbers
 
 State = tuple[float, float, float, float, float, float, float]
+TYRES = ("linear", "saturating")
 
 
 class SingleTrackModel:
     """Right-hand side and RK4 step of the ST model for one set of vehicle parameters."""
 
-    def __init__(self, vehicle: VehicleParams, kinematic_below: float) -> None:
+    def __init__(
+        self, vehicle: VehicleParams, kinematic_below: float, tyres: str = "linear"
+    ) -> None:
         if kinematic_below <= 0:
             raise ValueError(f"sim.kinematic_below must be > 0 m/s, got {kinematic_below}")
+        if tyres not in TYRES:
+            raise ValueError(f"sim.tyres must be one of {TYRES}, got {tyres!r}")
         self.vehicle = vehicle
         self.kinematic_below = float(kinematic_below)
+        self.tyres = tyres
         p = vehicle
         self._L = p.wheelbase
         self._lr_over_L = p.lr / p.wheelbase
@@ -58,7 +72,7 @@ class SingleTrackModel:
             for v in (
                 self._L, self._lr_over_L, self._yaw_k, self._slip_k, p.lf, p.lr, p.h, p.C_Sf,
                 p.C_Sr, p.s_min, p.s_max, p.sv_min, p.sv_max, p.v_min, p.v_max, p.v_switch,
-                p.a_max, self.kinematic_below,
+                p.a_max, self.kinematic_below, tyres == "saturating",
             )
         )  # fmt: skip
 
@@ -82,7 +96,7 @@ class SingleTrackModel:
         return _kinematic(s, sv, a, self.params)
 
     def dynamic(self, s: State, sv: float, a: float) -> State:
-        """ST derivative with linear tyres and longitudinal load transfer (needs v > 0)."""
+        """ST derivative with longitudinal load transfer and `tyres` (needs v > 0)."""
         return _dynamic(s, sv, a, self.params)
 
     def derivatives(self, s: State, sv: float, a: float) -> State:
@@ -130,7 +144,8 @@ class SingleTrackModel:
 
 # -- compiled maths --------------------------------------------------------------------------
 # p = SingleTrackModel.params: (L, lr / L, yaw factor mu m / (I L), slip factor mu / L, lf, lr,
-# h, C_Sf, C_Sr, s_min, s_max, sv_min, sv_max, v_min, v_max, v_switch, a_max, kinematic_below)
+# h, C_Sf, C_Sr, s_min, s_max, sv_min, sv_max, v_min, v_max, v_switch, a_max, kinematic_below,
+# saturating tyres 1.0 | linear 0.0)
 
 
 @numba.njit(cache=True)
@@ -161,18 +176,18 @@ def _kinematic(s, sv, a, p):
 def _dynamic(s, sv, a, p):
     delta, v, psi, r, beta = s[2], s[3], s[4], s[5], s[6]
     yaw_k, slip_k, lf, lr, h, c_sf, c_sr = p[2], p[3], p[4], p[5], p[6], p[7], p[8]
-    # Normal-load terms: g lr - a h (front axle), g lf + a h (rear axle), times m / L.
-    front = c_sf * (GRAVITY * lr - a * h)
-    rear = c_sr * (GRAVITY * lf + a * h)
     r_v = r / v
-    r_dot = yaw_k * (
-        lf * front * delta
-        + (lr * rear - lf * front) * beta
-        - (lf * lf * front + lr * lr * rear) * r_v
-    )
-    beta_dot = (slip_k / v) * (
-        front * delta - (rear + front) * beta + (rear * lr - front * lf) * r_v
-    ) - r
+    # Per axle: its lateral force over mu m / L = its normal-load term (g lr - a h front,
+    # g lf + a h rear: F_z times L / m) times C_S alpha, capped at 1 by saturating tyres.
+    grip_f = c_sf * (delta - beta - lf * r_v)
+    grip_r = c_sr * (lr * r_v - beta)
+    if p[18]:
+        grip_f = min(max(grip_f, -1.0), 1.0)
+        grip_r = min(max(grip_r, -1.0), 1.0)
+    force_f = (GRAVITY * lr - a * h) * grip_f
+    force_r = (GRAVITY * lf + a * h) * grip_r
+    r_dot = yaw_k * (lf * force_f - lr * force_r)
+    beta_dot = (slip_k / v) * (force_f + force_r) - r
     return (v * math.cos(psi + beta), v * math.sin(psi + beta), sv, a, r, r_dot, beta_dot)
 
 

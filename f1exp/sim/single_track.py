@@ -61,6 +61,7 @@ class SingleTrackBackend(SimBackend):
         dt: float,
         control_dt: float,
         kinematic_below: float,
+        tyres: str,
         steer_delay_steps: int,
         steering: Mapping,
         speed_gain: Mapping,
@@ -74,6 +75,7 @@ class SingleTrackBackend(SimBackend):
         self.control_dt = float(control_dt)
         self._substeps = physics_steps(self.control_dt, self.dt)
         self._kinematic_below = kinematic_below
+        self._tyres = str(tyres)
         self.set_vehicle(vehicle)
         self.steer_control = SteeringController(
             vehicle.sv_min,
@@ -118,7 +120,7 @@ class SingleTrackBackend(SimBackend):
         """The ST model's parameters and input limits become `vehicle`'s. The controllers keep
         their gains; the model clips their outputs to the new steering-rate and acceleration
         limits, as it clips them to the nominal ones."""
-        model = SingleTrackModel(vehicle, self._kinematic_below)
+        model = SingleTrackModel(vehicle, self._kinematic_below, self._tyres)
         if model.rk4_amplification(self.dt) > 1.0:
             raise ValueError(
                 f"sim.dt={self.dt} s is too long for RK4 on this car's lateral dynamics at "

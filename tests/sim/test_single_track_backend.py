@@ -170,3 +170,23 @@ def test_a_physics_step_too_long_for_rk4_is_refused():
     # RK4 needs dt below about 2.79 / 227 = 0.0123 s
     with pytest.raises(ValueError, match="sim.dt=0.02 s is too long"):
         backend(STRAIGHT, dt=0.02)
+
+
+OPEN = oval(straight_length=0.0, radius=40.0, width=70.0)  # walls 35 m away: open ground
+
+
+@pytest.mark.parametrize("steer", [0.1, 0.17, 0.3])
+def test_saturating_tyres_corner_below_mu_g_where_linear_ones_exceed_it(steer):
+    """Holding 7 m/s and a steering angle for 4 s: the circle driven in the last 1.6 s gives
+    the lateral acceleration v^2 / R. Friction allows mu g; f1tenth_gym's linear tyres (the
+    default) corner far beyond it at the larger angles, saturating ones never do."""
+    grip = VEHICLE.mu * GRAVITY
+    found = {}
+    for tyres in ("linear", "saturating"):
+        sim = backend(OPEN, tyres=tyres)
+        sim.reset(OPEN.pose_at(0.0), speed=7.0)
+        poses = run(sim, steer, 7.0, 4.0)
+        found[tyres] = sim.state.speed**2 / fit_circle(poses[-40:, :2])
+    assert found["saturating"] <= grip
+    if steer >= 0.17:
+        assert found["linear"] > 1.5 * grip

@@ -120,3 +120,34 @@ def test_right_hand_side_applies_the_same_constraints(delta, v, sv, a):
     f = model.derivatives((0.0, 0.0, delta, v, 0.0, 0.0, 0.0), sv, a)
     assert f[2] == model.steer_rate_limit(delta, sv)
     assert f[3] == model.accel_limit(v, a)
+
+
+def _lateral_acceleration(model, s, a=0.0):
+    """v (r + beta'): the CoG's acceleration across its velocity."""
+    f = model.dynamic(s, 0.0, a)
+    return s[3] * (s[5] + f[6])
+
+
+def test_saturating_tyres_are_the_linear_model_below_the_cap():
+    x_st = (2.0233348142065677, 0.0041907137716636, 0.0197545248559617, 15.7216236334290116,
+            0.0025857914776859, 0.0529001056654038, 0.0033012170610298)  # fmt: skip
+    linear = SingleTrackModel(FORD, kinematic_below=0.5).derivatives(x_st, *U)
+    saturating = SingleTrackModel(FORD, 0.5, tyres="saturating").derivatives(x_st, *U)
+    assert saturating == linear
+
+
+@pytest.mark.parametrize("a", [-5.0, 0.0, 3.0])
+def test_saturating_tyres_hold_the_lateral_acceleration_to_mu_g(a):
+    """Both axles sliding (C_S alpha > 1 front and rear): m a_y = mu (F_zf + F_zr) = mu m g,
+    whatever the load transfer; the linear tyres ask for several times that."""
+    delta, beta, v = 0.3, -0.2, 15.0  # alpha_f = 0.5 rad, alpha_r = 0.2 rad (r = 0)
+    s = (0.0, 0.0, delta, v, 0.0, 0.0, beta)
+    assert FORD.C_Sr * 0.2 > 1.0 and FORD.C_Sf * 0.5 > 1.0
+    capped = _lateral_acceleration(SingleTrackModel(FORD, 0.5, tyres="saturating"), s, a)
+    assert capped == pytest.approx(FORD.mu * GRAVITY, rel=1e-12)
+    assert _lateral_acceleration(SingleTrackModel(FORD, 0.5), s, a) > 3.0 * FORD.mu * GRAVITY
+
+
+def test_unknown_tyres_are_refused():
+    with pytest.raises(ValueError, match="sim.tyres"):
+        SingleTrackModel(FORD, 0.5, tyres="pacejka")
