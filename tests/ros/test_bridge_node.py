@@ -115,14 +115,16 @@ def test_env_on_sim_ros_drives_resets_and_detects_collisions(request, bridge_t, 
         for _ in range(50):  # 2 s
             obs, _, terminated, _, info = env.step(slow_left)
             assert not terminated
-        # The same commands on the backend itself, in process, end in the same place
-        # (within a step's travel: the very first command can precede DDS endpoint matching).
+        # The same commands on the backend itself, in process, end in the same place, within
+        # three steps' travel: the first commands can precede DDS endpoint matching (one on an
+        # idle machine, two seen on a loaded one; a dropped command later on, or commands
+        # applied out of order, would put the car far off this 1 m path).
         direct = build_env(compose([*SIM, "env.lidar.noise_std=0"]))
         direct.reset(seed=0)
         for _ in range(50):
             *_, expected = direct.step(slow_left)
         direct.close()
-        assert np.abs(info["pose"] - expected["pose"]).max() < 0.5 * 0.04 + 1e-3
+        assert np.abs(info["pose"] - expected["pose"]).max() < 3 * 0.5 * 0.04 + 1e-3
         assert info["total_progress"] == pytest.approx(expected["total_progress"], abs=1e-3)
         assert info["total_progress"] > 0.8 / 71.4 and not info["collision"]
 
