@@ -117,8 +117,8 @@ def test_env_on_sim_ros_drives_resets_and_detects_collisions(request, bridge_t, 
             assert not terminated
         # The same commands on the backend itself, in process, end in the same place, within
         # three steps' travel: the first commands can precede DDS endpoint matching (one on an
-        # idle machine, two seen on a loaded one; a dropped command later on, or commands
-        # applied out of order, would put the car far off this 1 m path).
+        # idle machine, two seen on a loaded one). A bridge that ignored the commands, or drove
+        # at another speed or steering, would end a metre or a wide angle off.
         direct = build_env(compose([*SIM, "env.lidar.noise_std=0"]))
         direct.reset(seed=0)
         for _ in range(50):
