@@ -35,6 +35,9 @@ resume: null
 # a checkpoint whose weights start a new run (fine-tuning): its own run folder and record, a
 # fresh replay and optimiser (f1exp-train init_from=RUN/best.pt)
 init_from: null
+# true: init_from's optimiser state too (moments and update count: a full checkpoint.pt, not an
+# agent.pt of weights alone), so the learning rate goes on where that run's was, without warm-up
+init_optimizer: false
 
 hydra:
   searchpath:

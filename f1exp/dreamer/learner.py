@@ -87,6 +87,10 @@ class DreamerLearner:
         weights.update(updates=0, nonfinite_skips=0)  # a new run counts its own updates
         self.agent.load_state_dict(weights)
 
+    def load_optimizer(self, state: Mapping) -> None:
+        """Another run's optimiser state (init_optimizer=true): its moments and update count."""
+        self.agent.opt.load_state_dict(state)
+
     def run_state(self) -> dict:
         return {"replay": self.replay.state_dict(), "ratio": self.ratio.state_dict()}
 

@@ -81,8 +81,8 @@ def restore_run(payload: dict, learner) -> Counters:
 
 def init_weights(path: Path, cfg: DictConfig, learner) -> dict:
     """Start a new run from the weights of `path` (init_from=CHECKPOINT: fine-tuning, or a run
-    whose replay was lost): the modules are loaded; the optimiser, the update counter and the
-    replay start fresh. Refused, naming the key, when the checkpoint was trained on other
+    whose replay was lost): the modules are loaded; the optimiser (unless init_optimizer), the
+    update counter and the replay start fresh. Refused, naming the key, when the checkpoint was trained on other
     observations or actions. Returns what the run records of its origin."""
     payload = load_checkpoint(Path(path))
     check_contract(
@@ -102,9 +102,23 @@ def init_weights(path: Path, cfg: DictConfig, learner) -> dict:
             f"init_from={path}: its weights do not fit this agent (was it trained with other "
             f"model= / encoder= settings?): {e}"
         ) from e
+    if cfg.get("init_optimizer"):
+        load_optimizer = getattr(learner, "load_optimizer", None)
+        if load_optimizer is None:
+            raise CheckpointError(
+                f"init_optimizer=true: agent={cfg.agent.get('name')} cannot take another run's "
+                "optimiser state"
+            )
+        if "optimizer" not in payload["agent"]:
+            raise CheckpointError(
+                f"init_optimizer=true: {path} holds weights alone (no optimiser state): use the "
+                "run's checkpoint.pt"
+            )
+        load_optimizer(payload["agent"]["optimizer"])
     counters = payload.get("counters", {})
     return {
         "path": str(Path(path).resolve()),
+        "optimizer": bool(cfg.get("init_optimizer")),
         "env_steps": int(counters.get("step", 0)),
         "updates": int(counters.get("updates", 0)),
     }

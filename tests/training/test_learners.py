@@ -11,6 +11,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch
+from omegaconf import OmegaConf
 
 from f1exp.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from f1exp.config import compose
@@ -91,8 +92,6 @@ def test_a_checkpoint_round_trip_continues_with_the_same_weights_and_buffer(agen
 
 
 def test_init_from_refuses_another_learners_weights(tmp_path):
-    from omegaconf import OmegaConf
-
     from f1exp.training.checkpoint import init_weights
 
     sac = smoke("sac")
@@ -246,3 +245,37 @@ def test_a_wall_clock_budget_ends_the_run_before_its_steps(tmp_path, monkeypatch
 def test_a_wall_clock_budget_must_be_positive(tmp_path):
     with pytest.raises(ValueError, match="trainer.minutes must be > 0"):
         train(smoke("sac", *SHORT, "trainer.minutes=0"), tmp_path)
+
+
+def test_init_optimizer_takes_the_moments_and_count_from_a_full_checkpoint(tmp_path):
+    from f1exp.training.checkpoint import init_weights
+
+    cfg = smoke("dreamer", "trainer.train_after=40")
+    first = build_learner(cfg, space(cfg), ACT, "cpu")
+    drive(first, cfg, 24, np.random.default_rng(0))
+    saved = first.state_dict()
+    assert saved["optimizer"]["count"] > 0
+    full, weights_only = tmp_path / "checkpoint.pt", tmp_path / "agent.pt"
+    config = OmegaConf.to_container(cfg, resolve=True)
+    save_checkpoint(full, {"config": config, "agent": saved, "counters": {}})
+    save_checkpoint(weights_only, {"config": config, "agent": first.state_dict(False),
+                                   "counters": {}})  # fmt: skip
+    fresh = build_learner(cfg, space(cfg), ACT, "cpu")
+    assert init_weights(full, cfg, fresh)["optimizer"] is False
+    assert fresh.agent.opt.count == 0  # by default the optimiser starts afresh
+    cfg.init_optimizer = True
+    taken = build_learner(cfg, space(cfg), ACT, "cpu")
+    assert init_weights(full, cfg, taken)["optimizer"] is True
+    assert taken.agent.opt.count == saved["optimizer"]["count"]
+    assert all(torch.equal(a, b) for a, b in zip(taken.agent.opt.nu, first.agent.opt.nu))
+    assert taken.agent.updates == 0  # the new run counts its own updates
+    with pytest.raises(CheckpointError, match="init_optimizer=true.*weights alone"):
+        init_weights(weights_only, cfg, build_learner(cfg, space(cfg), ACT, "cpu"))
+    sac = smoke("sac")
+    sac.init_optimizer = True
+    sac_path = tmp_path / "sac.pt"
+    learner = build_learner(sac, space(sac), ACT, "cpu")
+    save_checkpoint(sac_path, {"config": OmegaConf.to_container(sac, resolve=True),
+                               "agent": learner.state_dict(), "counters": {}})  # fmt: skip
+    with pytest.raises(CheckpointError, match="agent=sac cannot"):
+        init_weights(sac_path, sac, build_learner(sac, space(sac), ACT, "cpu"))
