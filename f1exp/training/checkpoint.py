@@ -82,8 +82,8 @@ def restore_run(payload: dict, learner) -> Counters:
 def init_weights(path: Path, cfg: DictConfig, learner) -> dict:
     """Start a new run from the weights of `path` (init_from=CHECKPOINT: fine-tuning, or a run
     whose replay was lost): the modules are loaded; the optimiser (unless init_optimizer), the
-    update counter and the replay start fresh. Refused, naming the key, when the checkpoint was trained on other
-    observations or actions. Returns what the run records of its origin."""
+    update counter and the replay start fresh. Refused, naming the key, when the checkpoint was
+    trained on other observations or actions. Returns what the run records of its origin."""
     payload = load_checkpoint(Path(path))
     check_contract(
         checkpoint_contract(payload, Path(path)), ObservationContract.from_env(cfg.env), Path(path)

@@ -117,10 +117,13 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     elif cfg.init_from is not None:
         origin = init_weights(Path(cfg.init_from), cfg, learner)
         log.info(
-            "initialised from %s (trained %d env steps, %d updates); replay and optimiser fresh",
+            "initialised from %s (trained %d env steps, %d updates); %s",
             origin["path"],
             origin["env_steps"],
             origin["updates"],
+            "its optimiser state, a fresh replay"
+            if origin["optimizer"]
+            else "replay and optimiser fresh",
         )
     texts = learner.start()  # after a resume: a choice the checkpoint kept (logged)
 
