@@ -37,8 +37,8 @@ def test_steady_cornering_table_bounds_saturating_tyres_by_mu_g(tmp_path):
     out = tmp_path / "grip.txt"
     args = ["--speeds", "7", "--steers", "0.3", "--hold", "2", "--fit", "0.8", "--out", str(out)]
     subprocess.run([sys.executable, str(SCRIPT), *args], check=True, capture_output=True)
-    rows = {line.split("  ")[0].strip(): float(line.split()[-1])
-            for line in out.read_text().splitlines() if line.startswith(("mujoco", "single"))}  # fmt: skip
+    lines = [row for row in out.read_text().splitlines() if row.startswith(("mujoco", "single"))]
+    rows = {row.split("  ")[0].strip(): float(row.split()[-1]) for row in lines}
     assert set(rows) == {"mujoco", "single_track tyres=linear", "single_track tyres=saturating"}
     mu_g = 1.0489 * 9.81  # conf/vehicle/f1tenth.yaml's mu (f1tenth_gym)
     assert rows["single_track tyres=saturating"] <= mu_g < rows["single_track tyres=linear"]

@@ -267,7 +267,8 @@ def test_init_optimizer_takes_the_moments_and_count_from_a_full_checkpoint(tmp_p
     taken = build_learner(cfg, space(cfg), ACT, "cpu")
     assert init_weights(full, cfg, taken)["optimizer"] is True
     assert taken.agent.opt.count == saved["optimizer"]["count"]
-    assert all(torch.equal(a, b) for a, b in zip(taken.agent.opt.nu, first.agent.opt.nu))
+    moments = zip(taken.agent.opt.nu, first.agent.opt.nu, strict=True)
+    assert all(torch.equal(a, b) for a, b in moments)
     assert taken.agent.updates == 0  # the new run counts its own updates
     with pytest.raises(CheckpointError, match="init_optimizer=true.*weights alone"):
         init_weights(weights_only, cfg, build_learner(cfg, space(cfg), ACT, "cpu"))
