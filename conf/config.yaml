@@ -38,6 +38,9 @@ init_from: null
 # true: init_from's optimiser state too (moments and update count: a full checkpoint.pt, not an
 # agent.pt of weights alone), so the learning rate goes on where that run's was, without warm-up
 init_optimizer: false
+# true: init_from's replay too (a full checkpoint.pt), the new run's steps added to it; the
+# updates then start at once (trainer.train_after counts the replay's steps)
+init_replay: false
 
 hydra:
   searchpath:

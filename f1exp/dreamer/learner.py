@@ -91,6 +91,10 @@ class DreamerLearner:
         """Another run's optimiser state (init_optimizer=true): its moments and update count."""
         self.agent.opt.load_state_dict(state)
 
+    def load_replay(self, state: Mapping) -> None:
+        """Another run's replay (init_replay=true), its update schedule left to this run."""
+        self.replay.load_state_dict(state["replay"])
+
     def run_state(self) -> dict:
         return {"replay": self.replay.state_dict(), "ratio": self.ratio.state_dict()}
 

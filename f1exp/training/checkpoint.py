@@ -82,8 +82,9 @@ def restore_run(payload: dict, learner) -> Counters:
 def init_weights(path: Path, cfg: DictConfig, learner) -> dict:
     """Start a new run from the weights of `path` (init_from=CHECKPOINT: fine-tuning, or a run
     whose replay was lost): the modules are loaded; the optimiser (unless init_optimizer), the
-    update counter and the replay start fresh. Refused, naming the key, when the checkpoint was
-    trained on other observations or actions. Returns what the run records of its origin."""
+    replay (unless init_replay) and the update counter start fresh. Refused, naming the key,
+    when the checkpoint was trained on other observations or actions. Returns what the run
+    records of its origin."""
     payload = load_checkpoint(Path(path))
     check_contract(
         checkpoint_contract(payload, Path(path)), ObservationContract.from_env(cfg.env), Path(path)
@@ -115,10 +116,22 @@ def init_weights(path: Path, cfg: DictConfig, learner) -> dict:
                 "run's checkpoint.pt"
             )
         load_optimizer(payload["agent"]["optimizer"])
+    if cfg.get("init_replay"):
+        load_replay = getattr(learner, "load_replay", None)
+        if load_replay is None:
+            raise CheckpointError(
+                f"init_replay=true: agent={cfg.agent.get('name')} cannot take another run's replay"
+            )
+        if "replay" not in payload:
+            raise CheckpointError(
+                f"init_replay=true: {path} holds no replay: use the run's checkpoint.pt"
+            )
+        load_replay(payload["replay"])
     counters = payload.get("counters", {})
     return {
         "path": str(Path(path).resolve()),
         "optimizer": bool(cfg.get("init_optimizer")),
+        "replay": bool(cfg.get("init_replay")),
         "env_steps": int(counters.get("step", 0)),
         "updates": int(counters.get("updates", 0)),
     }

@@ -121,9 +121,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             origin["path"],
             origin["env_steps"],
             origin["updates"],
-            "its optimiser state, a fresh replay"
-            if origin["optimizer"]
-            else "replay and optimiser fresh",
+            f"optimiser {'its' if origin['optimizer'] else 'fresh'}, "
+            f"replay {'its' if origin['replay'] else 'fresh'}",
         )
     texts = learner.start()  # after a resume: a choice the checkpoint kept (logged)
 

@@ -270,6 +270,7 @@ def test_init_optimizer_takes_the_moments_and_count_from_a_full_checkpoint(tmp_p
     moments = zip(taken.agent.opt.nu, first.agent.opt.nu, strict=True)
     assert all(torch.equal(a, b) for a, b in moments)
     assert taken.agent.updates == 0  # the new run counts its own updates
+    assert len(taken.replay) == 0  # init_replay is its own choice
     with pytest.raises(CheckpointError, match="init_optimizer=true.*weights alone"):
         init_weights(weights_only, cfg, build_learner(cfg, space(cfg), ACT, "cpu"))
     sac = smoke("sac")
@@ -280,3 +281,24 @@ def test_init_optimizer_takes_the_moments_and_count_from_a_full_checkpoint(tmp_p
                                "agent": learner.state_dict(), "counters": {}})  # fmt: skip
     with pytest.raises(CheckpointError, match="agent=sac cannot"):
         init_weights(sac_path, sac, build_learner(sac, space(sac), ACT, "cpu"))
+
+
+def test_init_replay_takes_the_replay_and_not_the_schedule(tmp_path):
+    from f1exp.training.checkpoint import init_weights
+
+    cfg = smoke("dreamer", "trainer.train_after=40")
+    first = build_learner(cfg, space(cfg), ACT, "cpu")
+    drive(first, cfg, 24, np.random.default_rng(0))
+    path, config = tmp_path / "checkpoint.pt", OmegaConf.to_container(cfg, resolve=True)
+    save_checkpoint(path, {"config": config, "agent": first.state_dict(), "counters": {},
+                           "replay": first.run_state()})  # fmt: skip
+    cfg.init_replay = True
+    taken = build_learner(cfg, space(cfg), ACT, "cpu")
+    assert init_weights(path, cfg, taken)["replay"] is True
+    assert len(taken.replay) == len(first.replay) == 48
+    assert taken.ratio.prev is None  # this run's own schedule, anchored at its first update
+    assert taken.update(2).count == 1  # the replay already holds train_after steps
+    del_replay = tmp_path / "no_replay.pt"
+    save_checkpoint(del_replay, {"config": config, "agent": first.state_dict(), "counters": {}})
+    with pytest.raises(CheckpointError, match="init_replay=true.*no replay"):
+        init_weights(del_replay, cfg, build_learner(cfg, space(cfg), ACT, "cpu"))
