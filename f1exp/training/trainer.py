@@ -121,8 +121,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             origin["path"],
             origin["env_steps"],
             origin["updates"],
-            f"optimiser {'its' if origin['optimizer'] else 'fresh'}, "
-            f"replay {'its' if origin['replay'] else 'fresh'}",
+            f"optimiser {'from it' if origin['optimizer'] else 'fresh'}, "
+            f"replay {'from it' if origin['replay'] else 'fresh'}",
         )
     texts = learner.start()  # after a resume: a choice the checkpoint kept (logged)
 
