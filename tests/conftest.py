@@ -17,6 +17,23 @@ os.environ.setdefault(
 
 
 @pytest.fixture(scope="session")
+def experiment_script():
+    """A loader of experiments/NAME.py as a module (the scripts are no package): call it with
+    NAME; its `.path` is the file, for running the script in a subprocess."""
+    import importlib.util
+
+    def load(name: str):
+        path = REPO / "experiments" / f"{name}.py"
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        module.path = path
+        return module
+
+    return load
+
+
+@pytest.fixture(scope="session")
 def real_tracks() -> Path:
     if not SHARED_TRACKS.is_dir():
         pytest.skip(

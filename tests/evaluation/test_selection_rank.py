@@ -3,7 +3,6 @@ run on two small CSVs in a subprocess."""
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -13,14 +12,12 @@ import pytest
 SCRIPT = Path(__file__).resolve().parents[2] / "experiments" / "selection_rank.py"
 
 
-def load():
-    spec = importlib.util.spec_from_file_location("selection_rank", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+@pytest.fixture
+def load(experiment_script):
+    return lambda: experiment_script("selection_rank")
 
 
-def test_rank_agreement_matches_the_hand_computed_coefficients():
+def test_rank_agreement_matches_the_hand_computed_coefficients(load):
     a = load().rank_agreement([1.0, 2.0, 3.0, 4.0], [1.0, 3.0, 2.0, 4.0])
     # one swapped neighbour pair: sum d^2 = 2, rho = 1 - 6 * 2 / (4 * 15) = 0.8;
     # 5 concordant and 1 discordant pair of 6: tau = 4 / 6
@@ -31,7 +28,7 @@ def test_rank_agreement_matches_the_hand_computed_coefficients():
         load().rank_agreement([1, 2], [1, 2])
 
 
-def test_rank_of_shares_a_tie_at_its_best_rank():
+def test_rank_of_shares_a_tie_at_its_best_rank(load):
     rank_of = load().rank_of
     scores = {10: 0.5, 20: 0.9, 30: 0.5, 40: 0.1}
     assert [rank_of(s, scores) for s in (20, 10, 30, 40)] == [1, 2, 2, 4]

@@ -3,40 +3,31 @@ and its steady-cornering table in a subprocess."""
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[2] / "experiments" / "grip.py"
 
-
-def load():
-    spec = importlib.util.spec_from_file_location("grip", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_a_circle_driven_at_constant_speed_gives_v_squared_over_r():
+def test_a_circle_driven_at_constant_speed_gives_v_squared_over_r(experiment_script):
+    grip = experiment_script("grip")
     radius, speed, dt = 4.0, 6.0, 0.04
     angle = np.arange(200) * speed * dt / radius
     xy = radius * np.column_stack([np.cos(angle), np.sin(angle)])
-    ay = load().path_lateral_acceleration(xy, np.full(200, speed), smooth=5)
+    ay = grip.path_lateral_acceleration(xy, np.full(200, speed), smooth=5)
     # the moving average runs off the ends over its half width
     assert ay[3:-3] == pytest.approx(speed**2 / radius, rel=1e-3)
-    assert load().circle_radius(xy[:40]) == pytest.approx(radius, rel=1e-9)
+    assert grip.circle_radius(xy[:40]) == pytest.approx(radius, rel=1e-9)
     straight = np.column_stack([np.arange(50) * 0.2, np.zeros(50)])
-    assert np.all(load().path_lateral_acceleration(straight, np.full(50, 5.0), 5) == 0.0)
+    assert np.all(grip.path_lateral_acceleration(straight, np.full(50, 5.0), 5) == 0.0)
 
 
-def test_steady_cornering_table_bounds_saturating_tyres_by_mu_g(tmp_path):
+def test_steady_cornering_table_bounds_saturating_tyres_by_mu_g(tmp_path, experiment_script):
     out = tmp_path / "grip.txt"
     args = ["--speeds", "7", "--steers", "0.3", "--hold", "2", "--fit", "0.8", "--out", str(out)]
-    subprocess.run([sys.executable, str(SCRIPT), *args], check=True, capture_output=True)
+    script = experiment_script("grip").path
+    subprocess.run([sys.executable, str(script), *args], check=True, capture_output=True)
     lines = [row for row in out.read_text().splitlines() if row.startswith(("mujoco", "single"))]
     rows = {row.split("  ")[0].strip(): float(row.split()[-1]) for row in lines}
     assert set(rows) == {"mujoco", "single_track tyres=linear", "single_track tyres=saturating"}
