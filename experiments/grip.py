@@ -17,19 +17,17 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
 
+import mujoco
 import numpy as np
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_sim import machine  # noqa: E402 - the machine line every experiment prints
-
-from f1exp.config import compose, group_option  # noqa: E402
-from f1exp.sensors.lidar import LidarSensor  # noqa: E402
-from f1exp.sim.dynamics import GRAVITY  # noqa: E402
+from f1exp.config import compose, group_option
+from f1exp.machine import load_average, machine_line
+from f1exp.sensors.lidar import LidarSensor
+from f1exp.sim.dynamics import GRAVITY
 
 SIMS = [("mujoco", {}), ("single_track", {"tyres": "linear"}),
         ("single_track", {"tyres": "saturating"})]  # fmt: skip
@@ -133,7 +131,7 @@ def main() -> None:
 
     torch.set_num_threads(1)
     grip = instantiate(group_option("vehicle", "f1tenth")).mu * GRAVITY
-    lines = [machine(tuple(float(v) for v in Path("/proc/loadavg").read_text().split()[:3]))]
+    load_before, lines = load_average(), []
     if args.driver:
         tyres = args.tyres or "as configured"
         lines.append(f"{args.driver} on sim={args.sim} tyres={tyres}, {args.laps} laps from a "
@@ -146,7 +144,7 @@ def main() -> None:
                      f"mu g = {grip:.2f} m/s^2")  # fmt: skip
         head = ["sim", "target m/s", "steer rad", "speed m/s", "a_y m/s^2"]
         lines.append(table(head, steady_cornering(args)))
-    text = "\n".join(lines)
+    text = "\n".join([f"{machine_line(load_before)}; mujoco {mujoco.__version__}", *lines])
     print(text)
     if args.out:
         args.out.write_text(text + "\n")
