@@ -103,30 +103,22 @@ def init_weights(path: Path, cfg: DictConfig, learner) -> dict:
             f"init_from={path}: its weights do not fit this agent (was it trained with other "
             f"model= / encoder= settings?): {e}"
         ) from e
-    if cfg.get("init_optimizer"):
-        load_optimizer = getattr(learner, "load_optimizer", None)
-        if load_optimizer is None:
+    # what a full checkpoint.pt holds beside the weights, taken on request
+    extras = (
+        ("init_optimizer", "load_optimizer", payload["agent"].get("optimizer"),
+         "optimiser state", "weights alone (no optimiser state)"),
+        ("init_replay", "load_replay", payload.get("replay"), "replay", "no replay"),
+    )  # fmt: skip
+    for key, method, state, what, absent in extras:
+        if not cfg.get(key):
+            continue
+        if not hasattr(learner, method):
             raise CheckpointError(
-                f"init_optimizer=true: agent={cfg.agent.get('name')} cannot take another run's "
-                "optimiser state"
+                f"{key}=true: agent={cfg.agent.get('name')} cannot take another run's {what}"
             )
-        if "optimizer" not in payload["agent"]:
-            raise CheckpointError(
-                f"init_optimizer=true: {path} holds weights alone (no optimiser state): use the "
-                "run's checkpoint.pt"
-            )
-        load_optimizer(payload["agent"]["optimizer"])
-    if cfg.get("init_replay"):
-        load_replay = getattr(learner, "load_replay", None)
-        if load_replay is None:
-            raise CheckpointError(
-                f"init_replay=true: agent={cfg.agent.get('name')} cannot take another run's replay"
-            )
-        if "replay" not in payload:
-            raise CheckpointError(
-                f"init_replay=true: {path} holds no replay: use the run's checkpoint.pt"
-            )
-        load_replay(payload["replay"])
+        if state is None:
+            raise CheckpointError(f"{key}=true: {path} holds {absent}: use the run's checkpoint.pt")
+        getattr(learner, method)(state)
     counters = payload.get("counters", {})
     return {
         "path": str(Path(path).resolve()),
