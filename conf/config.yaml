@@ -33,7 +33,8 @@ checkpoint: null
 # a run directory to continue training from (f1exp-train resume=RUN_DIR)
 resume: null
 # a checkpoint whose weights start a new run (fine-tuning): its own run folder and record, a
-# fresh replay and optimiser (f1exp-train init_from=RUN/best.pt)
+# fresh replay and optimiser unless the two keys below say otherwise (f1exp-train
+# init_from=RUN/best.pt)
 init_from: null
 # true: init_from's optimiser state too (moments and update count: a full checkpoint.pt, not an
 # agent.pt of weights alone), so the learning rate goes on where that run's was, without warm-up
