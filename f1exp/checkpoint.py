@@ -91,6 +91,7 @@ ADDED_SETTINGS = {
     "agent.compile_mlps": False,
     "agent.compute_world_model": False,  # the world model's update ran in float32
     "agent.rssm.batched_weight_grad": True,  # the same maths either way
+    "agent.imag_action_clip": False,  # imagined actions were fed to the model unclipped
 }
 # Encoder nodes saved with a `name` (before encoders were chosen by `_target_`).
 LEGACY_ENCODERS = {

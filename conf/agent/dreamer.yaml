@@ -55,6 +55,10 @@ actor_grad: backprop
 # DreamerV3's first release and NM512; true = the gradient also flows through the actor's input
 # into earlier imagined steps
 actor_input_grad: false
+# true: imagined actions are clipped to [-1, 1] before the world model steps on them, as the env
+# clips what it executes (the actor's samples, mean + std x noise, reach past the bounds, where
+# the replay holds no data and the model extrapolates); false: the reference (unclipped)
+imag_action_clip: false
 slowreg: 1.0            # critic regulariser towards the slow critic's prediction
 slowtar: false          # reference: returns bootstrap from the fast critic; true = slow critic
 slow_critic: {rate: 0.02, every: 1}

@@ -169,16 +169,24 @@ class ActorCritic(nn.Module):
         # (`actor(sg(feat))`): the return's gradient reaches the actor only through the action
         # it chose at each step, not through its input into earlier steps' actions.
         sg_input = not self.cfg.actor_input_grad
-        dists = []
+        # agent.imag_action_clip: the world model is fed the action the env would execute (it
+        # clips to [-1, 1]), never one beyond the bounds, where the replay has no data and the
+        # model extrapolates (steering past the lock, speed past v_max). Beyond the bounds the
+        # imagined return's gradient is then zero, as the env's response is flat there.
+        clip = self.cfg.imag_action_clip
+        dists, samples = [], []
 
         def policy(feat: torch.Tensor) -> torch.Tensor:
             mean, std = self.actor.dist(feat.detach() if sg_input else feat)
             dists.append((mean, std))
-            return mean + std * torch.randn_like(mean)
+            sample = mean + std * torch.randn_like(mean)
+            samples.append(sample)
+            return sample.clamp(-1.0, 1.0) if clip else sample
 
-        feat, actions = wm.rssm.imagine(deter, stoch, policy, self.cfg.imag_length, grad=grad)
+        feat, _ = wm.rssm.imagine(deter, stoch, policy, self.cfg.imag_length, grad=grad)
         mean, std = (torch.stack(x) for x in zip(*dists, strict=True))
-        return feat, actions, (mean, std)
+        # the samples themselves (REINFORCE's log-likelihood is of what the actor drew)
+        return feat, torch.stack(samples), (mean, std)
 
     def loss(self, wm, deter: torch.Tensor, stoch: torch.Tensor, feat: torch.Tensor, batch):
         """Scaled actor + critic (+ replayed-value) loss, metrics and the new return statistics

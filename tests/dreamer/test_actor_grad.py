@@ -85,3 +85,31 @@ def test_the_actor_critic_loss_passes_a_gradient_free_baseline(space, helpers, m
     actor_loss_grads(space, helpers, "backprop")
     (ret, baseline), *_ = seen
     assert ret.requires_grad and not baseline.requires_grad
+
+
+@pytest.mark.parametrize("clip", [False, True])
+def test_imagined_actions_reach_the_world_model_clipped_to_what_the_env_executes(
+    space, helpers, monkeypatch, clip
+):
+    """agent.imag_action_clip: the model steps on the samples clipped to [-1, 1] (the env's
+    clip), while the actor's draws themselves come back unclipped (REINFORCE's log-likelihood
+    is of them); off, the model steps on the draws (the reference)."""
+    cfg = helpers.make_cfg(actor_grad="backprop", imag_action_clip=str(clip).lower())
+    agent = build_agent(cfg, space, helpers.act_space, "cpu")
+    with torch.no_grad():  # mean tanh(3) ~ 0.995 and std ~ maxstd: about half the draws > 1
+        out = agent.ac.actor.out
+        out.weight.zero_()
+        out.bias.fill_(3.0)
+    stepped = []
+    img_step = agent.wm.rssm._img_step
+    monkeypatch.setattr(
+        agent.wm.rssm, "_img_step", lambda d, s, a: (stepped.append(a), img_step(d, s, a))[1]
+    )
+    batch = agent._to_device(helpers.random_batch(space, 2, 8))
+    _, _, (deter, stoch, _) = agent.wm.loss(batch)
+    torch.manual_seed(0)
+    _, actions, _ = agent.ac.imagine(agent.wm, deter[:, 0].detach(), stoch[:, 0].detach())
+    fed = torch.stack(stepped)
+    assert (actions > 1.0).float().mean() > 0.3  # the draws pass the bound
+    want = actions.clamp(-1.0, 1.0) if clip else actions
+    torch.testing.assert_close(fed, want)
