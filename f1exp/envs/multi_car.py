@@ -11,7 +11,7 @@ others' bodies. On top of RaceEnv's rules, the race's (conf/race/default.yaml, R
   starts at its signed distance from the line, within half a lap);
 - car-car contact: reported per car in info["contacts"] (each {cause, other, at_fault}; wall
   contacts too); race.contact decides what it does to the car at fault: `end` terminates its
-  episode, `penalty` takes race.contact_penalty off its reward (info["reward_terms"]
+  episode (info["end_reason"] `car_contact`), `penalty` takes race.contact_penalty off its reward (info["reward_terms"]
   ["car_contact"]), `none` nothing. Wall contacts end a car's episode as RaceEnv's collisions
   do (env.terminate_on_collision);
 - position: info["position"], 1 for the car with the most laps driven from the line;
@@ -117,6 +117,8 @@ class MultiCarEnv(ParallelEnv):
             observations[agent], infos[agent] = obs, info
             if self.fleet.at_fault(k):
                 if self.rules.contact == "end":
+                    if not end:  # a wall crash or wrong way at the same step keeps its reason
+                        info["end_reason"] = "car_contact"
                     end, cut = True, False
                 elif self.rules.contact == "penalty":
                     rewards[agent] -= self.rules.contact_penalty

@@ -27,9 +27,10 @@ from f1exp.sim.randomize import (
 )
 from f1exp.sim.scene import Footprint
 
-# Why an episode ended: info["end_reason"] of its last step (None before). `stopped` is left
-# for the callers: an episode they cut short themselves, which the env never ended.
-END_REASONS = ("laps", "collision", "wrong_way", "time_limit", "stopped")
+# Why an episode ended: info["end_reason"] of its last step (None before). `car_contact`: the
+# multi-car env's race.contact=end rule ended it (the car caused a car-car contact). `stopped` is
+# left for the callers: an episode they cut short themselves, which the env never ended.
+END_REASONS = ("laps", "collision", "wrong_way", "time_limit", "car_contact", "stopped")
 AUTO = "auto"  # env.time_limit: from the track, max_laps x length / env.min_mean_speed
 
 

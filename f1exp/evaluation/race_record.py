@@ -107,7 +107,7 @@ class Standings:
 
     def step(self, time: float, infos: dict[int, dict], ended: dict[int, str | None]) -> None:
         """One step: `infos` of the cars the env stepped (by index), `ended` those whose episode
-        ended at it, with the env's end reason (None: a contact rule ended it)."""
+        ended at it, with the env's end reason (its `car_contact`: the race's contact rule)."""
         self._count_collisions(time, infos)
         for k, info in infos.items():
             if self.racing(k):
@@ -118,7 +118,7 @@ class Standings:
         self._passes(time)
         for k, reason in ended.items():
             if self.finish[k] is None and self.out[k] is None:
-                self.out[k] = "car_contact" if reason is None else str(reason)
+                self.out[k] = str(reason)
                 self.out_time[k] = float(time)
 
     def _record(self, k: int, info: dict) -> None:

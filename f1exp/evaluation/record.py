@@ -26,8 +26,8 @@ class EpisodeResult:
     time: float = 0.0  # s of simulated time
     reward: float = 0.0  # sum of the rewards of its steps
     domain: dict = field(default_factory=dict)  # the episode's randomised parameters
-    # why it ended (f1exp.envs.race_env.END_REASONS): laps | collision | wrong_way | time_limit,
-    # or stopped (cut short by its caller, not ended by the env)
+    # why it ended (f1exp.envs.race_env.END_REASONS): laps | collision | wrong_way | time_limit |
+    # car_contact, or stopped (cut short by its caller, not ended by the env)
     end_reason: str = "stopped"
     time_limit: float | None = None  # s, the episode's own (env.time_limit=auto: per track)
     seed: int | None = None  # the episode's seed: its env reset and its policy's draws
@@ -107,6 +107,8 @@ def summarize(episodes: Sequence[EpisodeResult]) -> dict:
     return {
         "episodes": len(episodes),
         "collision_rate": float(np.mean([e.collision for e in episodes])),
+        # episodes a car contact the car caused ended (race.contact=end; a wall crash is not one)
+        "car_contact_rate": float(np.mean([e.end_reason == "car_contact" for e in episodes])),
         "mean_progress": float(np.mean([e.progress for e in episodes])),
         "mean_laps": float(np.mean([e.laps for e in episodes])),
         "total_laps": int(sum(e.laps for e in episodes)),

@@ -101,5 +101,6 @@ class PeriodicEvaluator:
     def _log(prefix: str, summary: dict, step: int, logger) -> None:
         logger.scalar(f"{prefix}/progress", summary["mean_progress"], step)
         logger.scalar(f"{prefix}/collision_rate", summary["collision_rate"], step)
+        logger.scalar(f"{prefix}/car_contact_rate", summary["car_contact_rate"], step)
         if summary["mean_lap_time"] is not None:
             logger.scalar(f"{prefix}/lap_time", summary["mean_lap_time"], step)

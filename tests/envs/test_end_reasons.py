@@ -113,3 +113,22 @@ def test_an_episode_its_caller_cut_short_was_stopped():
     _, _, _, _, step = env.step(straight(env)(info))
     env.close()
     assert episode_record([info, step]).end_reason == "stopped"
+
+
+@pytest.mark.parametrize("sim", SIMS)
+def test_driving_into_the_car_ahead_ends_by_car_contact(sim):
+    """race.contact=end (the default): the learner at full speed into a crawling opponent 4 m
+    ahead; its record says car_contact, and its summary counts it apart from
+    wall collisions."""
+    from f1exp.evaluation.record import summarize
+
+    env = oval(sim, "race.opponents=[{agent: pure_pursuit, speed_scale: 0.1}]")
+    track = env.learner.track  # on the centerline of the straight, the opponent 4 m ahead
+    _, info = env.reset(seed=0, options={"poses": [track.pose_at(2.0), track.pose_at(6.0)]})
+    full = env.learner.actions.to_action(0.0, 5.0)  # car 0's RaceEnv (OpponentsEnv.learner)
+    infos, terminated, _ = drive(env, info, lambda _: full, max_steps=200)
+    env.close()
+    assert terminated and infos[-1]["end_reason"] == "car_contact"
+    assert not infos[-1]["collision"] and infos[-1]["contacts"][0]["cause"] == "car"
+    summary = summarize([episode_record(infos)])
+    assert summary["car_contact_rate"] == 1.0 and summary["collision_rate"] == 0.0

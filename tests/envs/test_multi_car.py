@@ -69,6 +69,9 @@ def test_contact_end_ends_the_race_of_the_car_at_fault_only():
     assert terminations == {"car_0": True, "car_1": False}
     assert env.agents == ["car_1"]
     assert not infos["car_0"]["collision"]  # not a wall
+    # the episode record says why: the race's rule, not a collision nor the caller's stop
+    assert infos["car_0"]["end_reason"] == "car_contact"
+    assert infos["car_1"]["end_reason"] is None
     # The retired car stands; the other races on past nothing.
     out = env.step({"car_1": FULL})
     assert set(out[0]) == {"car_1"}
@@ -90,6 +93,7 @@ def test_contact_none_only_reports_it():
     assert infos["car_0"]["contacts"][0]["at_fault"]
     assert terminations == {"car_0": False, "car_1": False}
     assert "car_contact" not in infos["car_0"]["reward_terms"]
+    assert infos["car_0"]["end_reason"] is None
 
 
 def test_each_car_sees_the_other_on_its_lidar():
