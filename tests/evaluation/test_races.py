@@ -48,7 +48,7 @@ def test_passing_a_car_that_is_out_is_no_overtake_and_contacts_count_once():
     s = Standings(2, LENGTH, laps=1, margin=0.5)
     s.start([info(0.0), info(-0.02)])
     hit = [{"cause": "car", "other": 1, "at_fault": False}]
-    s.step(0.1, {0: info(0.0, contacts=hit), 1: info(-0.01)}, {0: "car_contact"})  # car 0 out: contact
+    s.step(0.1, {0: info(0.0, contacts=hit), 1: info(-0.01)}, {0: "car_contact"})  # car 0 out
     s.step(0.2, {1: info(0.05)}, {})
     assert s.overtakes == [] and s.out == ["car_contact", None] and s.out_time == [0.1, None]
     assert s.contacts[0] == {"wall": 0, "car": 1, "car_at_fault": 0}
