@@ -12,9 +12,8 @@ others' bodies. On top of RaceEnv's rules, the race's (conf/race/default.yaml, R
 - car-car contact: reported per car in info["contacts"] (each {cause, other, at_fault}; wall
   contacts too); race.contact decides what it does to the car at fault: `end` terminates its
   episode (info["end_reason"] `car_contact`), `penalty` takes race.contact_penalty off its
-  reward (info["reward_terms"]
-  ["car_contact"]), `none` nothing. Wall contacts end a car's episode as RaceEnv's collisions
-  do (env.terminate_on_collision);
+  reward (info["reward_terms"]["car_contact"]), `none` nothing. Wall contacts end a car's
+  episode as RaceEnv's collisions do (env.terminate_on_collision);
 - position: info["position"], 1 for the car with the most laps driven from the line;
 - the racing reward terms (f1exp.envs.rewards.RaceTerm, reward=race): each car's metres gained
   on the car ahead, overtakes (race.overtake_margin) and contact at fault, paid into its reward
