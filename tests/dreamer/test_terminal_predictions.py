@@ -35,7 +35,8 @@ def full_checkpoint(tmp_path):
     path = tmp_path / "checkpoint.pt"
     config = OmegaConf.to_container(cfg, resolve=True)
     payload = {"config": config, "agent": learner.state_dict(), "counters": {}}
-    save_checkpoint(path, {**payload, "contract": contract.to_dict(), "replay": learner.run_state()})
+    payload.update(contract=contract.to_dict(), replay=learner.run_state())
+    save_checkpoint(path, payload)
     return path, cfg, space
 
 
