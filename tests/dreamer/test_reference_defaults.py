@@ -48,6 +48,7 @@ REFERENCE = {
     "lam": 0.95,  # lambda of the lambda-returns
     "actent": 3.0e-4,  # entropy bonus
     "actor_grad": "reinforce",  # the REINFORCE gradient for every action type
+    "imag_action_clip": False,  # imagined actions reach the world model as the actor drew them
     "slowreg": 1.0,  # critic regulariser towards the slow critic
     "slowtar": False,  # returns bootstrap from the fast critic
     "slow_critic.rate": 0.02,  # EMA rate per update
