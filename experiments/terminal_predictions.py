@@ -27,23 +27,20 @@ def predictions(path: Path, weights: Path | None, batches: int, seed: int) -> di
     from omegaconf import OmegaConf
 
     from f1exp.checkpoint import CheckpointError, load_checkpoint
-    from f1exp.dreamer.agent import DreamerAgent
-    from f1exp.dreamer.replay import Replay
+    from f1exp.learners.protocol import build_learner
     from f1exp.sensors.saved_contract import checkpoint_contract
 
     payload = load_checkpoint(path)
     if "replay" not in payload:
         raise CheckpointError(f"{path} holds no replay: pass a run's checkpoint.pt, not agent.pt")
     cfg = OmegaConf.create(payload["config"])
+    cfg.seed = seed  # the replay's sampling
     obs_space = checkpoint_contract(payload, path).observation_space()
     act_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)  # RaceEnv's (steering, speed)
-    agent = DreamerAgent(obs_space, act_space, cfg, "cpu")
-    source = payload if weights is None else load_checkpoint(weights)
-    agent.load_state_dict({k: v for k, v in source["agent"].items() if k != "optimizer"})
-    replay = Replay.from_config(
-        cfg.agent.replay, obs_space, act_space, int(cfg.trainer.num_envs), seed
-    )
-    replay.load_state_dict(payload["replay"]["replay"])
+    learner = build_learner(cfg, obs_space, act_space, "cpu")  # as the run's trainer built it
+    learner.load_weights((payload if weights is None else load_checkpoint(weights))["agent"])
+    learner.load_run_state(payload["replay"])
+    agent, replay = learner.agent, learner.replay
     torch.manual_seed(seed)  # the posterior's latent samples: the same figures every run
     rows = {"reward": [], "terminal": [], "predicted": [], "continue": []}
     with torch.no_grad():

@@ -161,9 +161,10 @@ class ActorCritic(nn.Module):
 
     def imagine(self, wm, deter: torch.Tensor, stoch: torch.Tensor, grad: bool = False):
         """Imagined rollouts from (N, D), (N, S, C) starts with actions sampled from the actor:
-        feat (H+1, N, F), actions (H, N, A) and the actor's (mean, std) (H, N, A) each, time-major;
-        with `grad` the samples are reparameterised and the states differentiable in them
-        (dynamics backpropagation)."""
+        feat (H+1, N, F), actions (H, N, A: the actor's draws; the model steps on them clipped
+        to [-1, 1] with agent.imag_action_clip) and the actor's (mean, std) (H, N, A) each,
+        time-major; with `grad` the samples are reparameterised and the states differentiable
+        in them (dynamics backpropagation)."""
 
         # The reference's first release reads the actor's input under stop-gradient
         # (`actor(sg(feat))`): the return's gradient reaches the actor only through the action
