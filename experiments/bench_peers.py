@@ -17,16 +17,19 @@ latents, deter 256, one GRU block instead of 8), not only about as many paramete
 
 sheeprl runs in float32 (`fabric.precision=32-true`) and bfloat16 mixed precision (`bf16-mixed`),
 each eager and with its own `algo.compile` (torch.compile of its losses); a setting that fails is
-named with its error and left out. Ours runs at equal algorithmic work (agent.imag_last=0:
-imagination from every replayed state, as sheeprl and the reference do) in float32 eager and
-compiled (agent.compile, the RSSM loop bodies), bfloat16 compiled, bfloat16 with every MLP
-compiled too (agent.compile_mlps), the same with the world model's update in bfloat16 too
-(agent.compute_world_model, as the reference computes), and at our default (imag_last=32: only
-the last 32 of the 64 replayed states start an imagined trajectory; agent.compute_dtype and
-compute_world_model as the default resolves them on this machine). Each of our rows is divided
-into sheeprl's fastest row of the same precision (the headline), and the float32 eager rows into
-each other. The first warm-up update of a compiled setting compiles (from inductor's on-disk
-cache when an earlier run compiled the same shapes); its seconds are the "compile s" column.
+named with its error and left out. On a CPU without AMX or AVX-512 BF16 the bfloat16 rows of
+both sides are left out unless `--precisions` asks for them (bfloat16 runs converted in software
+there: many times float32's seconds, bench_dtype.py).
+Ours runs at equal algorithmic work (agent.imag_last=0: imagination from every replayed state,
+as sheeprl and the reference do) in float32 eager and compiled (agent.compile, the RSSM loop
+bodies), bfloat16 compiled, bfloat16 with every MLP compiled too (agent.compile_mlps), the same
+with the world model's update in bfloat16 too (agent.compute_world_model, as the reference
+computes), and at our default (imag_last=32: only the last 32 of the 64 replayed states start an
+imagined trajectory; agent.compute_dtype and compute_world_model as the default resolves them on
+this machine). Each of our rows is divided into sheeprl's fastest row of the same precision (the
+headline), and the float32 eager rows into each other. The first warm-up update of a compiled
+setting compiles (from inductor's on-disk cache when an earlier run compiled the same shapes);
+its seconds are the "compile s" column.
 
 Repeats are interleaved (ours, sheeprl, sheeprl, ours, ...), each with --warmup untimed updates
 and --updates timed ones; the table gives medians (and minima) over every timed update.
@@ -45,7 +48,7 @@ from pathlib import Path
 from peers.client import Driver, peer_python  # experiments/peers/client.py
 from synthetic import random_batch  # experiments/synthetic.py
 
-from f1exp.machine import load_average, machine_line
+from f1exp.machine import cpu_features, load_average, machine_line
 
 REPO = Path(__file__).resolve().parents[1]
 DRIVER = Path(__file__).resolve().parent / "peers" / "sheeprl_driver.py"
@@ -94,6 +97,23 @@ PEER_SETTINGS = [
 PRECISION = {"32-true": "f32", "bf16-mixed": "bf16"}
 
 
+def fixed_precision(sets: list[str]) -> str | None:
+    """The precision one of our SETTINGS fixes (None: 'ours default', as auto resolves it)."""
+    if "compute_dtype=bfloat16" in sets:
+        return "bf16"
+    return "f32" if "compute_dtype=float32" in sets else None
+
+
+def precisions(asked: list[str] | None) -> tuple[list[str], str]:
+    """The precisions to time and why (--precisions, else by this CPU's instruction sets)."""
+    if asked is not None:
+        return asked, "asked for (--precisions)"
+    cpu = cpu_features()
+    if cpu.fast_bfloat16:
+        return ["f32", "bf16"], f"{cpu.kind}: hardware bfloat16"
+    return ["f32"], f"{cpu.kind}: no bfloat16 instructions, bf16 rows left out (--precisions)"
+
+
 def parse_args() -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--sizes", nargs="*", default=list(SIZES), choices=list(SIZES))
@@ -105,6 +125,15 @@ def parse_args() -> argparse.Namespace:
         choices=list(SIZES),
         help="sizes at which sheeprl also runs compiled (a cold compile of its XS update took\n"
         "13 CPU minutes here; the inductor cache under /tmp serves later runs)",
+    )
+    p.add_argument(
+        "--precisions",
+        nargs="+",
+        choices=["f32", "bf16"],
+        default=None,
+        help="the precisions to time, both sides (default: f32 and bf16 on a CPU with AMX or\n"
+        "AVX-512 BF16, f32 alone elsewhere: without them bfloat16 runs converted in software,\n"
+        "an update many times slower than float32's, see bench_dtype.py)",
     )
     p.add_argument("--repeats", type=int, default=3, help="interleaved repeats per size")
     p.add_argument("--updates", type=int, default=3, help="timed updates per repeat and side")
@@ -163,6 +192,7 @@ def main() -> None:
     from f1exp.config import compose, group_option
     from f1exp.dreamer import build_agent
 
+    timed, why_timed = precisions(args.precisions)
     python = sheeprl_python()
     load_before = load_average()
     obs_space = gym.spaces.Dict(
@@ -195,6 +225,9 @@ def main() -> None:
         model = OmegaConf.merge(group_option("model", preset), OmegaConf.from_dotlist(shape))
         agents = {}
         for label, sets in SETTINGS:
+            if fixed_precision(sets) not in (None, *timed):
+                failures[size, label] = f"not timed: {why_timed}"
+                continue
             parts = {
                 "agent": OmegaConf.from_dotlist([*agent_sets, *sets]),
                 "encoder": OmegaConf.from_dotlist(encoder_sets),
@@ -209,6 +242,9 @@ def main() -> None:
         peers = {}
         for setting in PEER_SETTINGS:
             label = setting[0]
+            if PRECISION[setting[1]] not in timed:
+                failures[size, label] = f"not timed: {why_timed}"
+                continue
             if setting[2] and size not in args.peer_compile:
                 failures[size, label] = "not asked for (--peer-compile)"
                 continue
