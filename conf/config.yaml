@@ -19,11 +19,11 @@ defaults:
   - logger: tensorboard
   - optional ros: default
   - hydra: default
-  - optional experiments: null
+  - experiments: null
   # a preset's settings for one agent (experiments/agents/PRESET_AGENT.yaml, e.g. smoke_sac):
   # what only that learner has (its buffer, its batch) sized for the preset
   - optional experiments/agents: ${experiments}_${agent}
-  - optional sweeps: null
+  - sweeps: null
 
 seed: 0
 # auto = CUDA when present, else CPU

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import os
 import warnings
 from collections.abc import Sequence
@@ -84,16 +85,39 @@ def set_search_root() -> None:
 
 
 def compose(overrides: Sequence[str] = ()) -> DictConfig:
-    """The same config the entry points compose, from Python (Hydra's compose API)."""
+    """The same config the entry points compose, from Python (Hydra's compose API): a fresh
+    copy each call, the caller's to change."""
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 
     set_search_root()
-    if GlobalHydra.instance().is_initialized():  # inside a running Hydra app
+    if GlobalHydra.instance().is_initialized():  # inside a running Hydra app: its search path
         return hydra_compose(config_name="config", overrides=list(overrides))
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
-        return hydra_compose(config_name="config", overrides=list(overrides))
+    # Composing walks every group's defaults and reads their YAML (about half a second); a
+    # process that composes the same overrides again (tests, evaluations over many circuits)
+    # gets a copy of the first result, until a config file changes.
+    key = (tuple(overrides), os.environ["F1EXP_ROOT"], config_files_state())
+    if key not in _COMPOSED:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base=None):
+            if len(_COMPOSED) >= COMPOSED_KEPT:
+                _COMPOSED.pop(next(iter(_COMPOSED)))  # the oldest
+            _COMPOSED[key] = hydra_compose(config_name="config", overrides=list(overrides))
+    return copy.deepcopy(_COMPOSED[key])
+
+
+_COMPOSED: dict[tuple, DictConfig] = {}
+COMPOSED_KEPT = 64  # distinct override lists compose() keeps
+
+
+def config_files_state() -> tuple:
+    """Every config file compose() may read (conf/ and the search root's experiments/ and
+    sweeps/ groups), with its modification time: a changed, added or removed file composes
+    afresh."""
+    root = Path(os.environ.get("F1EXP_ROOT", CONFIG_ROOT))
+    files = [*CONF_DIR.rglob("*.yaml"), *(root / "experiments").rglob("*.yaml")]
+    files += (root / "sweeps").rglob("*.yaml")
+    return tuple(sorted((str(f), f.stat().st_mtime_ns) for f in files))
 
 
 def group_option(group: str, option: str, *overrides: str) -> DictConfig:

@@ -10,6 +10,7 @@ from f1exp.config import CONFIG_ROOT
 ABOUT = [("f1exp.train", "train an agent to race"), ("f1exp.evaluate", "evaluation episodes")]
 
 
+@pytest.mark.integration  # a CLI subprocess each
 @pytest.mark.parametrize(("entry", "words"), ABOUT)
 def test_help_describes_the_app_and_lists_every_preset(entry, words):
     done = subprocess.run([sys.executable, "-m", entry, "--help"], capture_output=True,

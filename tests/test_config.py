@@ -1,6 +1,7 @@
 """Every option of every config group (nested groups too) composes, and the objects it names
 instantiate and work."""
 
+import os
 from pathlib import Path
 
 import gymnasium as gym
@@ -100,6 +101,10 @@ def test_invalid_option_names_the_group():
 
     with pytest.raises(MissingConfigException, match="track"):
         compose(["track=nonexistent"])
+    # the presets too: a misspelt one is not a run without it
+    for group in ("experiments", "sweeps"):
+        with pytest.raises(MissingConfigException, match=f"{group}/nonexistent"):
+            compose([f"{group}=nonexistent"])
 
 
 def test_shared_nodes_are_written_once():
@@ -114,3 +119,28 @@ def test_shared_nodes_are_written_once():
         )
     vehicle = instantiate(compose([]).vehicle)
     assert vehicle.body_offset == pytest.approx(vehicle.wheelbase / 2)
+
+
+def test_compose_hands_out_copies_and_rereads_a_changed_file(tmp_path, monkeypatch):
+    """compose() keeps what it composed (it costs about half a second), but every call gets its
+    own copy, and a config file changed since composes afresh."""
+    from hydra.errors import MissingConfigException
+
+    preset = tmp_path / "experiments" / "probe.yaml"
+    preset.parent.mkdir()
+    monkeypatch.setenv("F1EXP_ROOT", str(tmp_path))  # the search root: its experiments/ group
+
+    def write(steps: int, mtime_ns: int) -> None:
+        preset.write_text(f"# @package _global_\ntrainer:\n  steps: {steps}\n")
+        os.utime(preset, ns=(mtime_ns, mtime_ns))  # a distinct time even on a coarse clock
+
+    write(123, 1_000_000_000)
+    first = compose(["experiments=probe"])
+    assert first.trainer.steps == 123
+    first.trainer.steps = 7  # the caller's copy
+    assert compose(["experiments=probe"]).trainer.steps == 123
+    write(456, 2_000_000_000)
+    assert compose(["experiments=probe"]).trainer.steps == 456
+    preset.unlink()
+    with pytest.raises(MissingConfigException, match="experiments/probe"):
+        compose(["experiments=probe"])

@@ -12,9 +12,12 @@ import torch
 from omegaconf import OmegaConf
 
 from f1exp.config import compose
+from f1exp.machine import cpu_features
 
 # The machine has two cores shared with other test runs.
 torch.set_num_threads(1)
+
+FAST_DTYPE = "bfloat16" if cpu_features().fast_bfloat16 else "float32"
 
 # Small shapes so that a train_step takes tens of milliseconds.
 TINY_MODEL = {
@@ -49,9 +52,11 @@ def make_cfg(model: str | dict = "tiny", encoder: str = "mlp", **agent_overrides
     overrides = [f"encoder={encoder}", "agent=dreamer"]
     # eager unless a test asks for torch.compile (tests/dreamer/test_compile.py does)
     agent_overrides.setdefault("compile", "false")
-    # explicit, as the defaults were before auto: auto's probe would cost every agent that
-    # trains a second or more (tests/dreamer/test_dtype_probe.py exercises auto)
-    agent_overrides.setdefault("compute_dtype", "bfloat16")
+    # explicit: auto's probe would cost every agent that trains a second or more
+    # (tests/dreamer/test_dtype_probe.py exercises auto). The dtype auto's rule allows here:
+    # bfloat16 where the CPU has it in hardware, float32 where it is converted in software
+    # (AVX2: an update many times slower); the bfloat16 tests set it themselves.
+    agent_overrides.setdefault("compute_dtype", FAST_DTYPE)
     agent_overrides.setdefault("compute_world_model", "false")
     overrides += [f"agent.{k.replace('__', '.')}={v}" for k, v in agent_overrides.items()]
     if isinstance(model, str) and model != "tiny":

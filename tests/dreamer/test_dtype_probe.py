@@ -159,7 +159,7 @@ def test_the_checkpoint_keeps_the_choice_and_a_resume_here_keeps_it(
 def test_an_old_checkpoint_loads_with_its_explicit_settings(space, helpers, probe, tmp_path):
     """Checkpoints before auto hold compute_dtype explicitly and lack compute_world_model and
     the agent's compute record: they load, and train as they did, without a probe."""
-    cfg = helpers.make_cfg()
+    cfg = helpers.make_cfg(compute_dtype="bfloat16")
     old = OmegaConf.to_container(cfg, resolve=True)
     old["agent"].pop("compute_world_model")
     old["agent"].pop("dtype_probe")

@@ -23,6 +23,7 @@ def test_a_circle_driven_at_constant_speed_gives_v_squared_over_r(experiment_scr
     assert np.all(grip.path_lateral_acceleration(straight, np.full(50, 5.0), 5) == 0.0)
 
 
+@pytest.mark.integration  # the script in a subprocess, driving both simulators
 def test_steady_cornering_table_bounds_saturating_tyres_by_mu_g(tmp_path, experiment_script):
     out = tmp_path / "grip.txt"
     args = ["--speeds", "7", "--steers", "0.3", "--hold", "2", "--fit", "0.8", "--out", str(out)]

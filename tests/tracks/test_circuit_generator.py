@@ -71,9 +71,9 @@ def test_longest_run_wraps_across_the_start():
 @pytest.mark.skipif(not SHARED.is_dir(), reason=f"{SHARED} absent: the real circuits are needed")
 def test_the_generator_covers_the_real_circuits_features(generated, generalist):
     s = generalist.features
-    real = {}
+    real, csv = {}, group_option("track", "csv")
     for path in sorted(SHARED.glob("*_centerline.csv")):
-        track = instantiate(group_option("track", "csv", f"track.path={path}"))
+        track = instantiate(OmegaConf.merge(csv, {"path": str(path)}))
         real[track.name] = measure(track, s.smoothing, s.straight_curvature).as_dict()
     assert len(real) == 23
     sample = [f.as_dict() for f in generated[1].values()]
