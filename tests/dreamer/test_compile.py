@@ -47,9 +47,14 @@ def test_negative_compile_after_names_the_key(space, helpers):
 
 
 @pytest.mark.integration  # dynamo traces the whole update before the compiler is called
-def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog):
+def test_a_failing_compiler_leaves_training_eager(space, helpers, caplog, tmp_path, monkeypatch):
+    import torch._dynamo
     import torch._inductor.config as inductor_config
 
+    # Nothing compiled before may serve this update: an earlier test's graphs of the same
+    # shapes (dynamo's cache on the loop functions) or kernels (inductor's on-disk cache).
+    torch._dynamo.reset()
+    monkeypatch.setenv("TORCHINDUCTOR_CACHE_DIR", str(tmp_path / "inductor"))
     agent = make_agent(space, helpers, compile="true", compile_after=0, imag_last=4)
     batch = helpers.random_batch(space, B=3, T=8)
     no_compiler = {"cpp.cxx": ("f1exp-no-such-compiler",), "fx_graph_cache": False}
