@@ -42,6 +42,7 @@ from pettingzoo import ParallelEnv
 from f1exp.envs.race_env import RaceEnv
 from f1exp.envs.race_rules import RaceRules, RaceTracker, race_order
 from f1exp.envs.rewards import ContactPenalty, RaceStep
+from f1exp.sensors.lidar import ScanBatch
 from f1exp.sim.fleet import Fleet
 
 RESET_OPTIONS = ("poses",)
@@ -66,6 +67,10 @@ class MultiCarEnv(ParallelEnv):
         self.render_mode = None
         self.track = seats[0].track
         self._index = {agent: k for k, agent in enumerate(self.possible_agents)}
+        # Cars that pool their scans alike have them measured and pooled in one call per step.
+        pooling = {(seat.contract.scan.downsample, seat.contract.scan.max_range) for seat in seats}
+        self._pooling = pooling.pop() if len(pooling) == 1 else None
+        self._batches: dict[tuple, ScanBatch] = {}  # by the cars racing; emptied at reset
 
     def observation_space(self, agent: str):
         return self.seats[self._index[agent]].observation_space
@@ -83,6 +88,7 @@ class MultiCarEnv(ParallelEnv):
             for k, (seat, pose) in enumerate(zip(self.seats, poses, strict=True))
         ]
         states = self.fleet.reset([p for p, _ in starts], [v for _, v in starts])
+        self._batches = {}  # the episode's sensors
         self.agents = list(self.possible_agents)
         observations, infos = {}, {}
         half = 0.5 * self.track.length
@@ -98,34 +104,38 @@ class MultiCarEnv(ParallelEnv):
         return observations, infos
 
     def step(self, actions: dict[str, Any]):
-        agents, index = self.agents, self._index
+        agents, index, seats = self.agents, self._index, self.seats
         missing = [a for a in agents if a not in actions]
         if missing:
             raise ValueError(f"step needs an action for every car still racing, missing {missing}")
-        racing = [False] * len(self.seats)  # before the step
-        commands = [(0.0, 0.0)] * len(self.seats)  # out of the race: stands where it stopped
-        chosen = {}
-        for agent in agents:
-            k = index[agent]
-            racing[k] = True
-            chosen[agent], commands[k] = self.seats[k]._command(actions[agent])
+        cars = [index[a] for a in agents]  # the cars racing before the step
+        commands = [(0.0, 0.0)] * len(seats)  # out of the race: stands where it stopped
+        chosen = []
+        for agent, k in zip(agents, cars, strict=True):
+            action, commands[k] = seats[k]._command(actions[agent])
+            chosen.append(action)
         states = self.fleet.step(commands)
+        scans, lidars = self._measure(cars)
+        faults = self.fleet.faults()
+        rule = self.rules.contact
         observations, rewards, terminations, truncations, infos = {}, {}, {}, {}, {}
-        for agent in agents:
-            k = index[agent]
-            obs, rewards[agent], end, cut, info = self.seats[k]._stepped(states[k], chosen[agent])
-            observations[agent], infos[agent] = obs, info
-            if self.fleet.at_fault(k):
-                if self.rules.contact == "end":
+        for n, (agent, k) in enumerate(zip(agents, cars, strict=True)):
+            seat = seats[k]
+            obs, reward, end, cut, info = seat._stepped(states[k], chosen[n], scans[n], lidars[n])
+            if faults[k]:
+                if rule == "end":
                     if not end:  # a wall crash or wrong way at the same step keeps its reason
                         info["end_reason"] = "car_contact"
                     end, cut = True, False
-                elif self.rules.contact == "penalty":
-                    rewards[agent] -= self.rules.contact_penalty
+                elif rule == "penalty":
+                    reward -= self.rules.contact_penalty
                     info["reward_terms"]["car_contact"] = -self.rules.contact_penalty
+            observations[agent], rewards[agent], infos[agent] = obs, reward, info
             terminations[agent], truncations[agent] = end, cut
         if self.pays_race_terms:
-            faults = [self.fleet.at_fault(k) for k in range(len(self.seats))]
+            racing = [False] * len(seats)
+            for k in cars:
+                racing[k] = True
             self._pay_race_terms(racing, faults, rewards, infos)
         self._add_race_info(infos)
         self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
@@ -138,6 +148,18 @@ class MultiCarEnv(ParallelEnv):
         self.fleet.close()
 
     # -- helpers -------------------------------------------------------------------------------
+
+    def _measure(self, cars: list[int]) -> tuple[list, list]:
+        """These cars' measured scans and pooled `lidar` observations, in one compiled call
+        when they pool alike; else (None, ...) each, and every car measures its own."""
+        if self._pooling is None or not cars:
+            return [None] * len(cars), [None] * len(cars)
+        key = tuple(cars)
+        batch = self._batches.get(key)
+        if batch is None:  # the sensors are the episode's (reset): one batch per set of cars
+            batch = ScanBatch([self.seats[k].sensor for k in cars], *self._pooling)
+            self._batches[key] = batch
+        return batch.measure(self.fleet.scans(cars), [self.seats[k].np_random for k in cars])
 
     def _start_line(self, seed: int | None) -> float:
         """The start line's s: env.start.s, or drawn along the track (env.start.mode=random)."""
@@ -186,11 +208,12 @@ class MultiCarEnv(ParallelEnv):
             infos[agent]["reward_terms"].update(parts)
 
     def _add_race_info(self, infos: dict[str, dict]) -> None:
-        positions = race_order([seat.laps.progress for seat in self.seats])
+        # laps driven from the line: distance / length, ranked by the distance itself
+        positions = race_order([seat.laps.distance for seat in self.seats])
+        records = self.fleet.contact_records()
         for agent, info in infos.items():
             k = self._index[agent]
-            info["position"] = positions[k]
-            info["contacts"] = [c.as_dict() for c in self.fleet.contacts(k)]
+            info["position"], info["contacts"] = positions[k], records[k]
 
 
 # The sensor geometry the fleet casts for every car: its cars may differ in all else a contract

@@ -244,12 +244,15 @@ class RaceEnv(gym.Env):
         self.nonfinite_actions += replaced
         return np.array([a0, a1], dtype=np.float32), self.delay(self.actions.command(a0, a1))
 
-    def _stepped(self, state: CarState, action: np.ndarray):
-        """The rest of a step, the simulator having moved the car to `state`."""
+    def _stepped(self, state: CarState, action: np.ndarray, scan=None, lidar=None):
+        """The rest of a step, the simulator having moved the car to `state`. `scan`, `lidar`:
+        this car's measured scan and its pooled observation, where the caller made them (the
+        multi-car env, for all cars in one call: f1exp.sensors.lidar.measure_and_pool)."""
         dt = self.sim.control_dt
         self.t += dt
         self.steps += 1
-        scan = self.sensor.measure(self.sim.scan(), self.np_random)
+        if scan is None:
+            scan = self.sensor.measure(self.sim.scan(), self.np_random)
         self._last_scan = scan
         self.trajectory.append((state.x, state.y))
 
@@ -281,7 +284,7 @@ class RaceEnv(gym.Env):
         info = self._info(state, scan, collision)
         info["end_reason"] = reason
         info["reward_terms"] = parts
-        return self._observe(state, scan), reward, terminated, truncated, info
+        return self._observe(state, scan, lidar), reward, terminated, truncated, info
 
     def render(self, others=()):
         """rgb_array: the frame of evaluation videos (f1exp.sim.frames), (H, W, 3) uint8;
@@ -323,8 +326,8 @@ class RaceEnv(gym.Env):
         left, right = self.track.lateral_limits(s)
         return float(left if lateral >= 0 else right)
 
-    def _observe(self, state: CarState, scan: np.ndarray) -> dict[str, np.ndarray]:
-        return self.contract.observe(scan, state.speed, state.steer, self.prev_action)
+    def _observe(self, state: CarState, scan: np.ndarray, lidar=None) -> dict[str, np.ndarray]:
+        return self.contract.observe(scan, state.speed, state.steer, self.prev_action, lidar)
 
     def _info(self, state: CarState, scan: np.ndarray, collision: bool) -> dict[str, Any]:
         total = self.laps.progress

@@ -71,7 +71,8 @@ class RaceRules:
 
 def race_order(progress: list[float]) -> list[int]:
     """Each car's position (1 = leading) from its laps driven since the start line."""
-    order = sorted(range(len(progress)), key=lambda k: (-progress[k], k))
+    # reverse keeps the sort stable: of two cars level, the lower index ranks first
+    order = sorted(range(len(progress)), key=progress.__getitem__, reverse=True)
     position = [0] * len(progress)
     for place, k in enumerate(order, start=1):
         position[k] = place

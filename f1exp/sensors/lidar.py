@@ -72,6 +72,47 @@ class LidarSensor:
         return flat.reshape(truth.shape)
 
 
+class ScanBatch:
+    """Several cars' `sensors[k].measure(true_ranges[k], rngs[k])` and the `preprocess_scan` of
+    each (`downsample`, `max_range`: the observation's pooling, the same for every car) in one
+    compiled call per step (a multi-car env's cars: one call instead of two per car). The same
+    numbers as one car at a time, from the same draws of each car's generator in the same order.
+    Built for one set of sensors (an episode's: domain randomisation draws them at reset)."""
+
+    def __init__(self, sensors: list[LidarSensor], downsample: int, max_range: float) -> None:
+        beams = {s.beams for s in sensors}
+        if len(beams) != 1 or beams.pop() % downsample:
+            raise ValueError(
+                f"a ScanBatch needs sensors of one beam count that downsample={downsample} "
+                f"divides, got {[s.beams for s in sensors]}"
+            )
+        self.sensors = list(sensors)
+        self.downsample, self.max_range = int(downsample), float(max_range)
+        self.noisy = [k for k, s in enumerate(sensors) if s.noise_std > 0.0]
+        self.lossy = [k for k, s in enumerate(sensors) if s.dropout > 0.0]
+        self.std = np.array([s.noise_std for s in sensors], dtype=np.float64)
+        self.low = np.array([s.min_range for s in sensors], dtype=np.float64)
+        self.high = np.array([s.max_range for s in sensors], dtype=np.float64)
+        cars = len(sensors)
+        self._no_noise, self._no_dropout = np.empty((cars, 0)), np.empty((cars, 0), np.bool_)
+
+    def measure(self, true_ranges: np.ndarray, rngs: list) -> tuple[np.ndarray, np.ndarray]:
+        """(measured (cars, beams) float64, pooled (cars, beams // downsample) float32)."""
+        truth = np.ascontiguousarray(true_ranges, dtype=np.float64)
+        noise, dropped = self._no_noise, self._no_dropout
+        if self.noisy:  # measure's draws, in its order for each car: noise, then dropout
+            noise = np.zeros(truth.shape)
+            for k in self.noisy:
+                noise[k] = rngs[k].standard_normal(truth.shape[1])
+        if self.lossy:
+            dropped = np.zeros(truth.shape, np.bool_)
+            for k in self.lossy:
+                dropped[k] = rngs[k].random(truth.shape[1]) < self.sensors[k].dropout
+        return _measured_and_pooled(
+            truth, noise, self.std, dropped, self.low, self.high, self.downsample, self.max_range
+        )
+
+
 # The kernel's "no noise" and "no dropped beams" (empty arrays: one compiled signature).
 _NO_NOISE = np.empty(0, np.float64)
 _NO_DROPOUT = np.empty(0, np.bool_)
@@ -115,3 +156,10 @@ def _min_pool(*args):
     from f1exp.sensors.scan_kernels import min_pool as _min_pool
 
     return _min_pool(*args)
+
+
+def _measured_and_pooled(*args):
+    global _measured_and_pooled
+    from f1exp.sensors.scan_kernels import measured_and_pooled as _measured_and_pooled
+
+    return _measured_and_pooled(*args)

@@ -183,16 +183,22 @@ class ObservationContract:
         return self.scan.angles()
 
     def observe(
-        self, scan: np.ndarray, speed: float, steering: float, prev_action: np.ndarray
+        self,
+        scan: np.ndarray,
+        speed: float,
+        steering: float,
+        prev_action: np.ndarray,
+        lidar: np.ndarray | None = None,
     ) -> dict[str, np.ndarray]:
-        """Raw scan (m), speed (m/s), steering angle (rad) and last action -> observation."""
+        """Raw scan (m), speed (m/s), steering angle (rad) and last action -> observation.
+        `lidar`: the scan's `self.scan.observe(scan)` where the caller pooled it already."""
         speed, steering = float(speed), float(steering)
         speed = speed if math.isfinite(speed) else 0.0
         steering = steering / self.steer_max if math.isfinite(steering) else 0.0
         steering = min(1.0, max(-1.0, steering))
         p0, p1 = np.asarray(prev_action, dtype=np.float32).reshape(2).tolist()
         return {
-            "lidar": self.scan.observe(scan),
+            "lidar": self.scan.observe(scan) if lidar is None else lidar,
             "speed": np.array([speed / self.speed_scale], dtype=np.float32),
             "steering": np.array([steering], dtype=np.float32),
             "prev_action": np.array([_unit(p0), _unit(p1)], dtype=np.float32),

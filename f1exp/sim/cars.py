@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from f1exp.sim.planar_rays import box_corners as _corners
 from f1exp.sim.planar_rays import lower_to_boxes
 from f1exp.sim.scene import Footprint
 
@@ -47,20 +48,6 @@ def footprint_corners(footprint: Footprint, poses: np.ndarray) -> np.ndarray:
     poses = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 3)
     hl, hw = 0.5 * footprint.length, 0.5 * footprint.width
     return _corners(poses, hl, hw, footprint.center_offset)
-
-
-@numba.njit(cache=True)
-def _corners(poses, hl, hw, ahead):
-    """(compiled: numpy's per-call cost on a few cars is ten times the arithmetic)"""
-    out = np.empty((poses.shape[0], 4, 2))
-    local = ((-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw))
-    for i in range(poses.shape[0]):
-        c, s = math.cos(poses[i, 2]), math.sin(poses[i, 2])
-        for k in range(4):
-            lx, ly = local[k][0] + ahead, local[k][1]
-            out[i, k, 0] = poses[i, 0] + c * lx - s * ly
-            out[i, k, 1] = poses[i, 1] + s * lx + c * ly
-    return out
 
 
 def rectangles_touch(a: np.ndarray, b: np.ndarray) -> bool:
@@ -107,9 +94,9 @@ def car_contacts(
 ) -> list[list[Contact]]:
     """Per car, its contacts with the other cars at these base_link poses and signed speeds
     (velocity taken along the heading), each with its fault."""
-    poses = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 3)
-    speeds = np.ascontiguousarray(speeds, dtype=np.float64)
-    _, codes, touching = fleet_contacts(poses, speeds, *body_numbers(footprint), fault_speed)
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    motion = np.ascontiguousarray(np.column_stack([poses, np.asarray(speeds, np.float64)]))
+    _, codes, touching = fleet_contacts(motion, *body_numbers(footprint), fault_speed)
     return contacts_from_codes(codes, touching)
 
 
@@ -132,13 +119,14 @@ TOUCHING, AT_FAULT = 1, 2  # fleet_contacts' codes (0: apart)
 
 
 @numba.njit(cache=True)
-def fleet_contacts(poses, speeds, hl, hw, ahead, reach, fault_speed):
-    """(corners, codes, count) for cars at base_link poses (cars, 3) and signed speeds: the
+def fleet_contacts(motion, hl, hw, ahead, reach, fault_speed):
+    """(corners, codes, count) for cars at `motion` (cars, 4: base_link x, y, yaw and the
+    signed speed; one array, as a fleet builds it from its states each step): the
     footprints (footprint_corners), codes[i, j] TOUCHING or AT_FAULT (car i drives into car j:
     drives_into) for each touching pair and 0 elsewhere, and the number of touching pairs.
     One compiled call: in Python the pairs cost more per step than the rest of a race's
     contact handling."""
-    n = poses.shape[0]
+    n, poses = motion.shape[0], motion  # _corners reads columns 0-2
     corners = _corners(poses, hl, hw, ahead)
     codes = np.zeros((n, n), np.int8)
     cx, cy = np.empty(n), np.empty(n)
@@ -157,9 +145,9 @@ def fleet_contacts(poses, speeds, hl, hw, ahead, reach, fault_speed):
             if length > 0.0:
                 ci, si = math.cos(poses[i, 2]), math.sin(poses[i, 2])
                 cj, sj = math.cos(poses[j, 2]), math.sin(poses[j, 2])
-                if speeds[i] * (ci * lx + si * ly) / length > fault_speed:
+                if motion[i, 3] * (ci * lx + si * ly) / length > fault_speed:
                     codes[i, j] = AT_FAULT
-                if -speeds[j] * (cj * lx + sj * ly) / length > fault_speed:
+                if -motion[j, 3] * (cj * lx + sj * ly) / length > fault_speed:
                     codes[j, i] = AT_FAULT
     return corners, codes, count
 

@@ -39,6 +39,11 @@ class Fleet(ABC):
     def scan(self, car: int) -> np.ndarray:
         """Car i's exact LiDAR ranges (m): the walls and the other cars' bodies."""
 
+    def scans(self, cars: Sequence[int]) -> np.ndarray:
+        """(len(cars), beams): the exact scans of these cars (ascending car numbers), to read
+        only: a fleet that casts every car at once may hand out its own array."""
+        return np.stack([self.scan(i) for i in cars])
+
     @abstractmethod
     def state(self, car: int) -> CarState:
         """Car i's current state."""
@@ -46,6 +51,10 @@ class Fleet(ABC):
     @abstractmethod
     def contacts(self, car: int) -> list[Contact]:
         """Car i's contacts during the last step (or at the reset)."""
+
+    def contact_records(self) -> list[list[dict]]:
+        """Per car, its contacts of the last step as dicts (Contact.as_dict: the env's info)."""
+        return [[c.as_dict() for c in self.contacts(k)] for k in range(self.count)]
 
     # The two questions the env asks of every car every step (most steps: no contact at all);
     # a fleet that keeps its contacts may answer them without building the list.
@@ -56,6 +65,10 @@ class Fleet(ABC):
     def at_fault(self, car: int) -> bool:
         """Whether car i caused a car-car contact during the last step (the race's rule)."""
         return any(c.cause == "car" and c.at_fault for c in self.contacts(car))
+
+    def faults(self) -> list[bool]:
+        """Per car, at_fault(car): the race's rule asks it of every car every step."""
+        return [self.at_fault(k) for k in range(self.count)]
 
     def set_vehicle(self, car: int, vehicle) -> None:
         """Car i drives a car with these VehicleParams from now on (domain randomisation)."""

@@ -230,10 +230,7 @@ class MujocoCars(Fleet):
 
     def scan(self, car: int) -> np.ndarray:
         if self._planar and self.count > 1:  # every car's scan in one compiled call per step
-            if self._scans is None:
-                poses = [self._pose(k) for k in range(self.count)]
-                self._scans = self._walls.cast_many(poses, self._boxes)
-            return self._scans[car].copy()  # the caller's to keep or change
+            return self._cast_all()[car].copy()  # the caller's to keep or change
         pose = self._pose(car)
         ranges = self._walls.cast(pose)
         if self.count == 1:
@@ -255,6 +252,19 @@ class MujocoCars(Fleet):
         hit = dist >= 0.0
         ranges[hit] = np.minimum(ranges[hit], dist[hit])
         return ranges
+
+    def scans(self, cars) -> np.ndarray:
+        if self._planar and self.count > 1:
+            scans = self._cast_all()  # read-only
+            return scans if len(cars) == self.count else scans[list(cars)]
+        return super().scans(cars)
+
+    def _cast_all(self) -> np.ndarray:
+        if self._scans is None:
+            poses = [self._pose(k) for k in range(self.count)]
+            self._scans = self._walls.cast_many(poses, self._boxes)
+            self._scans.flags.writeable = False  # scans() hands it out
+        return self._scans
 
     def _find_boxes(self) -> None:
         """Every car's body box in the plane (cars, 4, 2), for the scans: the chassis box is
@@ -286,6 +296,9 @@ class MujocoCars(Fleet):
 
     def at_fault(self, car: int) -> bool:
         return self._faults[car]
+
+    def faults(self) -> list[bool]:
+        return list(self._faults)
 
     # -- helpers --------------------------------------------------------------------------------
 

@@ -108,21 +108,31 @@ class PlanarRayCaster:
         )  # fmt: skip
         return out
 
-    def cast_many(self, poses: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+    def cast_many(
+        self, poses: np.ndarray, boxes: np.ndarray | None = None, body: tuple | None = None
+    ) -> np.ndarray:
         """(cars, beams): car i's scan from base_link poses[i] over the walls and every box of
         `boxes` (cars, 4, 2: the cars' bodies) but its own, in one compiled call (a fleet's
-        scans: the per-call cost of a scan and of its lowering, once for all cars)."""
+        scans: the per-call cost of a scan and of its lowering, once for all cars). Or, for
+        `body` = (half length, half width, centre ahead of base_link), the boxes of that body
+        at the poses, made in the same call."""
         poses = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 3)
-        if not np.isfinite(poses).all():
-            raise ValueError(f"LiDAR poses must be finite, got {poses!r}")
         lidar = self.lidar
-        out = np.full((len(poses), lidar.beams), lidar.max_range)
-        _cast_many(
+        out = np.empty((len(poses), lidar.beams))
+        if boxes is None:
+            if body is None:
+                raise ValueError("cast_many needs the cars' boxes or their body's numbers")
+            boxes, make = _NO_BOXES, tuple(float(v) for v in body)
+        else:
+            boxes, make = np.ascontiguousarray(boxes, dtype=np.float64), (0.0, 0.0, 0.0)
+        finite = _cast_many(
             self.segments, self.end, self.bounds, self.circles, self._dirs,
             -0.5 * lidar.fov, lidar.angle_increment, poses,
             lidar.offset, self._inv_inc, self._shift, self.beam_tolerance, lidar.max_range,
-            np.ascontiguousarray(boxes, dtype=np.float64), out,
+            boxes, *make, out,
         )  # fmt: skip
+        if not finite:
+            raise ValueError(f"LiDAR poses must be finite, got {poses!r}")
         return out
 
 
@@ -297,10 +307,38 @@ def lower_to_boxes(out, dirs, a0, inc, yaw, px, py, corners, skip):
                         out[i] = t
 
 
+_NO_BOXES = np.empty((0, 4, 2))  # cast_many's boxes, made in the call from the body's numbers
+
+
+@numba.njit(cache=True)
+def box_corners(poses, hl, hw, ahead):
+    """World corners (cars, 4, 2), counter-clockwise, of a hl x hw half-size box centred `ahead`
+    of each base_link pose [x, y, yaw] (poses: (cars, >= 3)): the cars' footprints. Compiled:
+    numpy's per-call cost on a few cars is ten times the arithmetic."""
+    out = np.empty((poses.shape[0], 4, 2))
+    local = ((-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw))
+    for i in range(poses.shape[0]):
+        c, s = math.cos(poses[i, 2]), math.sin(poses[i, 2])
+        for k in range(4):
+            lx, ly = local[k][0] + ahead, local[k][1]
+            out[i, k, 0] = poses[i, 0] + c * lx - s * ly
+            out[i, k, 1] = poses[i, 1] + s * lx + c * ly
+    return out
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _cast_many(segments, end, bounds, circles, dirs, a0, inc, poses, offset, inv_inc, shift,
-               tolerance, max_range, boxes, out):  # fmt: skip
-    """out[i]: the scan from poses[i] over the walls, then over every box but boxes[i]."""
+               tolerance, max_range, boxes, hl, hw, ahead, out):  # fmt: skip
+    """out[i]: the scan from poses[i] over the walls, then over every box but boxes[i] (none
+    given: the hl x hw boxes `ahead` of the poses); False (and nothing cast) where a pose is not
+    finite."""
+    for i in range(poses.shape[0]):
+        for k in range(3):
+            if not math.isfinite(poses[i, k]):
+                return False
+    if boxes.shape[0] == 0 and hl > 0.0:
+        boxes = box_corners(poses, hl, hw, ahead)
+    out[:] = max_range
     for i in range(poses.shape[0]):
         yaw = poses[i, 2]
         c, s = math.cos(yaw), math.sin(yaw)
@@ -309,3 +347,4 @@ def _cast_many(segments, end, bounds, circles, dirs, a0, inc, poses, offset, inv
               max_range, out[i])  # fmt: skip
         if boxes.shape[0]:
             lower_to_boxes(out[i], dirs, a0, inc, yaw, px, py, boxes, i)
+    return True

@@ -13,6 +13,7 @@ footprint's length per control period, 14 m/s at 25 Hz, could pass through each 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -41,19 +42,24 @@ class SingleTrackCars(Fleet):
         self._body = body_numbers(self.footprint)
         self.lidar = first.rays.lidar
         self._directions = beam_directions(self.lidar)
-        self._contacts: list[list[Contact]] = [[] for _ in self.cars]
+        self._codes, self._touching = np.zeros((count, count), np.int8), 0
         self._none = [False] * count  # no car at fault: most steps
         self._faults = self._none
         self.fault_speed = float(fault_speed)
         self._batched = isinstance(first.rays, PlanarRayCaster)  # else one cast per car
         self._scans: np.ndarray | None = None  # this step's, cast at the first scan() call
+        self._corners: np.ndarray | None = None  # the footprints, made when needed
+        # Cars whose base_links lie farther apart than this cannot touch (their footprints'
+        # centres are within `reach` of each other when they do): most steps, no contact test.
+        _, _, ahead, reach = self._body
+        self._apart = reach + 2.0 * abs(ahead)
 
     def reset(self, poses: Sequence, speeds: Sequence[float] | None = None) -> list[CarState]:
         speeds = [0.0] * self.count if speeds is None else list(speeds)
         if len(poses) != self.count or len(speeds) != self.count:
             raise ValueError(f"a reset needs {self.count} poses and speeds (race.cars)")
         states = [car.reset(p, speed=s) for car, p, s in zip(self.cars, poses, speeds, strict=True)]
-        self._contacts = self._find_contacts(states)
+        self._find_contacts(states)
         return states
 
     def step(self, commands: Sequence[tuple[float, float]]) -> list[CarState]:
@@ -61,7 +67,7 @@ class SingleTrackCars(Fleet):
             raise ValueError(f"a step needs {self.count} (steer, speed) commands (race.cars)")
         before = [car.model_state for car in self.cars]
         states = [car.step(*c) for car, c in zip(self.cars, commands, strict=True)]
-        self._contacts = self._find_contacts(states)
+        self._find_contacts(states)
         for i, fault in enumerate(self._faults):
             if fault:
                 self.cars[i].halt(before[i])
@@ -71,20 +77,42 @@ class SingleTrackCars(Fleet):
 
     def scan(self, car: int) -> np.ndarray:
         if self._batched:
-            if self._scans is None:
-                poses = [backend.base_link() for backend in self.cars]
-                self._scans = self.cars[0].rays.cast_many(poses, self._corners)
-            return self._scans[car].copy()  # the caller's to keep or change
+            return self._cast_all()[car].copy()  # the caller's to keep or change
         backend = self.cars[car]
         pose = backend.base_link()
         ranges = backend.rays.cast(pose)
-        return lower_to_rectangles(ranges, self.lidar, pose, self._corners, self._directions, car)
+        return lower_to_rectangles(ranges, self.lidar, pose, self.corners, self._directions, car)
+
+    def scans(self, cars: Sequence[int]) -> np.ndarray:
+        if self._batched:
+            scans = self._cast_all()  # read-only
+            return scans if len(cars) == self.count else scans[list(cars)]
+        return super().scans(cars)
+
+    def _cast_all(self) -> np.ndarray:
+        """Every car's scan of this step, cast at the first scan asked for."""
+        if self._scans is None:
+            poses = [backend.base_link() for backend in self.cars]
+            if self._corners is None:  # the caster makes the boxes in its call
+                self._scans = self.cars[0].rays.cast_many(poses, body=self._body[:3])
+            else:
+                self._scans = self.cars[0].rays.cast_many(poses, self._corners)
+            self._scans.flags.writeable = False  # scans() hands it out
+        return self._scans
 
     def state(self, car: int) -> CarState:
         return self.cars[car].state
 
     def contacts(self, car: int) -> list[Contact]:
-        return list(self._contacts[car])
+        found = [Contact("wall")] if self.cars[car].collision else []
+        if self._touching:
+            found += contacts_from_codes(self._codes, self._touching)[car]
+        return found
+
+    def contact_records(self) -> list[list[dict]]:
+        if self._touching or any(car.collision for car in self.cars):
+            return super().contact_records()
+        return [[] for _ in self.cars]  # most steps: no contact at all
 
     def wall_contact(self, car: int) -> bool:
         return self.cars[car].collision
@@ -92,20 +120,43 @@ class SingleTrackCars(Fleet):
     def at_fault(self, car: int) -> bool:
         return self._faults[car]
 
+    def faults(self) -> list[bool]:
+        return list(self._faults)
+
     def set_vehicle(self, car: int, vehicle) -> None:
         self.cars[car].set_vehicle(vehicle)
 
-    def _find_contacts(self, states: list[CarState]) -> list[list[Contact]]:
+    def _find_contacts(self, states: list[CarState]) -> None:
+        """The car-car contacts at these states (the Contact lists are built when asked for);
+        the footprints, where the test made them (else the scans make their own)."""
         self._scans = None  # the cars moved
-        poses = np.array([(s.x, s.y, s.yaw) for s in states])
-        speeds = np.array([s.speed for s in states])
-        # the footprints are the scans' boxes too
-        self._corners, codes, touching = fleet_contacts(
-            poses, speeds, *self._body, self.fault_speed
+        self._corners, self._touching = None, 0
+        self._faults = self._none
+        if self._all_apart(states):
+            return
+        motion = np.array([(s.x, s.y, s.yaw, s.speed) for s in states])
+        self._corners, self._codes, self._touching = fleet_contacts(
+            motion, *self._body, self.fault_speed
         )
-        self._faults = (codes == AT_FAULT).any(axis=1).tolist() if touching else self._none
-        found = contacts_from_codes(codes, touching)
-        for car, hits in zip(self.cars, found, strict=True):
-            if car.collision:
-                hits.insert(0, Contact("wall"))
-        return found
+        if self._touching:
+            self._faults = (self._codes == AT_FAULT).any(axis=1).tolist()
+
+    def _all_apart(self, states: list[CarState]) -> bool:
+        """Whether no two cars come near enough to touch (a few cars: in Python, cheaper than
+        a compiled call; more: the compiled test decides)."""
+        if self.count > 4:
+            return False
+        far = self._apart
+        for i, a in enumerate(states):
+            for b in states[i + 1 :]:
+                if math.hypot(a.x - b.x, a.y - b.y) <= far:
+                    return False
+        return True
+
+    @property
+    def corners(self) -> np.ndarray:
+        """(cars, 4, 2): the cars' footprints now."""
+        if self._corners is None:
+            poses = np.array([backend.base_link() for backend in self.cars])
+            self._corners = footprint_corners(self.footprint, poses)
+        return self._corners

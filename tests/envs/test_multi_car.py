@@ -61,6 +61,45 @@ def crash(rule, **more):
     return steps, env
 
 
+@pytest.mark.parametrize("sim", ["single_track", "mujoco"])
+def test_the_cars_scans_measured_in_one_call_are_each_cars_own(sim):
+    # The env measures and pools every racing car's scan in one call (ScanBatch); with the
+    # batching off each car measures its own: the same race, bit for bit, with LiDAR noise and
+    # dropout drawn per car, through a contact (car_0 into car_1, race.contact=none) and after
+    # a car has left the race.
+    from f1exp.sim.randomize import DomainRandomizer
+
+    overrides = (f"sim={sim}", "track=oval", "env.lidar.noise_std=0.03", "race.contact=none")
+    batched, alone = (f1exp.make_parallel_env(*overrides) for _ in range(2))
+    alone._pooling = None  # every car measures its own
+    sensors = DomainRandomizer({"lidar_noise_std": [0.0, 0.05], "lidar_dropout": [0.0, 0.2]})
+    for seat in (*batched.seats, *alone.seats):
+        seat.randomizer = sensors  # each car's noise and dropout drawn at reset
+    poses = [batched.track.pose_at(2.0), batched.track.pose_at(5.0)]
+    runs = []
+    for env in (batched, alone):
+        env.reset(seed=4, options={"poses": poses})
+        steps = []
+        for t in range(70):
+            actions = {a: FULL if a == "car_0" else SLOWEST for a in env.agents}
+            if t == 60:
+                env.agents = ["car_1"]  # car_0 leaves the race: one car measured
+                actions = {"car_1": FULL}
+            steps.append(env.step(actions))
+        runs.append(steps)
+    contacts = 0
+    for (obs, rew, term, _, info), (obs2, rew2, term2, _, info2) in zip(*runs, strict=True):
+        assert obs.keys() == obs2.keys() and rew == rew2 and term == term2
+        for agent in obs:
+            for key in obs[agent]:
+                assert np.array_equal(obs[agent][key], obs2[agent][key])
+            assert np.array_equal(info[agent]["scan"], info2[agent]["scan"])
+            assert info[agent]["contacts"] == info2[agent]["contacts"]
+            contacts += bool(info[agent]["contacts"])
+    assert contacts > 0  # the race went through a contact
+    assert 0.0 < batched.seats[1].sensor.dropout != batched.seats[0].sensor.dropout
+
+
 def test_contact_end_ends_the_race_of_the_car_at_fault_only():
     steps, env = crash("end")
     _, rewards, terminations, truncations, infos = steps[-1]

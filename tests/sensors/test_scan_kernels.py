@@ -85,3 +85,33 @@ def test_measure_keeps_the_shape_and_takes_float32():
     truth = np.full((2, 3), 5.0, np.float32)
     ours, theirs = np.random.default_rng(3), np.random.default_rng(3)
     assert same(sensor.measure(truth, ours), numpy_measure(sensor, truth, theirs))
+
+
+def test_a_scan_batch_measures_and_pools_each_car_as_one_car_at_a_time():
+    # ScanBatch (the multi-car env's one call per step) against LidarSensor.measure and
+    # preprocess_scan car by car: the same numbers and the same draws from each car's generator,
+    # with cars of different noise, dropout and range limits side by side.
+    from f1exp.sensors.lidar import ScanBatch
+
+    base = dict(beams=1080, fov=4.7, offset=0.275)
+    sensors = [
+        LidarSensor(max_range=30.0, min_range=0.0, noise_std=0.0, **base),
+        LidarSensor(max_range=30.0, min_range=0.06, noise_std=0.05, dropout=0.05, **base),
+        LidarSensor(max_range=20.0, min_range=0.1, noise_std=0.0, dropout=0.2, **base),
+        LidarSensor(max_range=30.0, min_range=0.0, noise_std=0.02, **base),
+    ]
+    rng = np.random.default_rng(5)
+    with np.errstate(over="ignore"):
+        truth = scans(rng, count=len(sensors))
+    for downsample in (1, 10):
+        batch = ScanBatch(sensors, downsample, 30.0)
+        mine = [np.random.default_rng(k) for k in range(len(sensors))]
+        theirs = [np.random.default_rng(k) for k in range(len(sensors))]
+        for _ in range(3):  # the generators advance alike, step after step
+            measured, pooled = batch.measure(truth, mine)
+            for k, sensor in enumerate(sensors):
+                want = sensor.measure(truth[k], theirs[k])
+                assert same(measured[k], want)
+                assert same(pooled[k], preprocess_scan(want, 30.0, downsample))
+    with pytest.raises(ValueError, match="downsample=7 divides"):
+        ScanBatch(sensors, 7, 30.0)

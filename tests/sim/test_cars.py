@@ -172,6 +172,11 @@ def test_a_fleets_scans_in_one_call_equal_each_cars_scan_and_lowering():
             want = every_beam_every_edge(walls, lidar, pose, others)
             np.testing.assert_allclose(got[i], want, atol=1e-9)
             hits += np.count_nonzero(want < walls)
+        # the boxes made in the call from the body's numbers: the same scans, bit for bit
+        body = (0.5 * BODY.length, 0.5 * BODY.width, BODY.center_offset)
+        assert np.array_equal(rays.cast_many(poses, body=body), got)
     assert hits > 0  # the other cars were seen
     with np.testing.assert_raises_regex(ValueError, "LiDAR poses must be finite"):
         rays.cast_many(np.array([[0.0, np.nan, 0.0]]), boxes[:1])
+    with np.testing.assert_raises_regex(ValueError, "boxes or their body"):
+        rays.cast_many(poses)
