@@ -255,7 +255,7 @@ class MujocoCars(Fleet):
 
     def scans(self, cars) -> np.ndarray:
         if self._planar and self.count > 1:
-            scans = self._cast_all()  # read-only
+            scans = self._cast_all()  # the fleet's own: the caller reads it (Fleet.scans)
             return scans if len(cars) == self.count else scans[list(cars)]
         return super().scans(cars)
 
@@ -263,7 +263,6 @@ class MujocoCars(Fleet):
         if self._scans is None:
             poses = [self._pose(k) for k in range(self.count)]
             self._scans = self._walls.cast_many(poses, self._boxes)
-            self._scans.flags.writeable = False  # scans() hands it out
         return self._scans
 
     def _find_boxes(self) -> None:

@@ -85,7 +85,7 @@ class SingleTrackCars(Fleet):
 
     def scans(self, cars: Sequence[int]) -> np.ndarray:
         if self._batched:
-            scans = self._cast_all()  # read-only
+            scans = self._cast_all()  # the fleet's own: the caller reads it (Fleet.scans)
             return scans if len(cars) == self.count else scans[list(cars)]
         return super().scans(cars)
 
@@ -97,7 +97,6 @@ class SingleTrackCars(Fleet):
                 self._scans = self.cars[0].rays.cast_many(poses, body=self._body[:3])
             else:
                 self._scans = self.cars[0].rays.cast_many(poses, self._corners)
-            self._scans.flags.writeable = False  # scans() hands it out
         return self._scans
 
     def state(self, car: int) -> CarState:

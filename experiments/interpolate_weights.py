@@ -1,0 +1,71 @@
+"""Interpolate two checkpoints' weights: theta = (1 - alpha) theta_A + alpha theta_B.
+
+    uv run python experiments/interpolate_weights.py A.pt B.pt --alpha 0.5 --out AB.pt
+
+For a fine-tune B of A (the same architecture and observation contract), the weights between
+them often keep what both know: WiSE-FT (Wortsman et al., "Robust fine-tuning of zero-shot
+models", CVPR 2022) interpolates a fine-tuned model with the one it started from to keep the
+start's robustness with the fine-tune's gains. Here the question is whether a policy between a
+MuJoCo fine-tune and its fine-tune on both simulators keeps each one's circuits.
+
+Every floating-point tensor of the agent (world model, actor, critic, the slow critic, the
+return statistics) is interpolated; any other tensor must be equal in both. The written file is
+a weights-only checkpoint (as `--weights-only` exports) with B's config, contract and counters,
+no evaluation record (it was B's), and `interpolated: {a, b, alpha}` naming its parents.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def interpolate(a: Path, b: Path, alpha: float) -> dict:
+    """The checkpoint payload whose agent weights lie `alpha` of the way from A's to B's."""
+    import torch
+
+    from f1exp.checkpoint import CheckpointError, load_checkpoint
+
+    if not 0.0 <= alpha <= 1.0:
+        raise ValueError(f"--alpha must lie in [0, 1], got {alpha}")
+    first, second = load_checkpoint(a), load_checkpoint(b)
+    if first.get("contract") != second.get("contract"):
+        raise CheckpointError(f"{a} and {b} observe under different contracts: no interpolation")
+    ma, mb = first["agent"]["modules"], second["agent"]["modules"]
+    if list(ma) != list(mb):
+        differ = sorted(set(ma) ^ set(mb)) or "their order"
+        raise CheckpointError(f"{a} and {b} hold different modules ({differ})")
+    modules = {}
+    for key, wa in ma.items():
+        wb = mb[key]
+        if wa.shape != wb.shape or wa.dtype != wb.dtype:
+            raise CheckpointError(
+                f"{key}: {tuple(wa.shape)} {wa.dtype} in {a}, {tuple(wb.shape)} {wb.dtype} in {b}"
+            )
+        if wa.is_floating_point():
+            modules[key] = torch.lerp(wa, wb, alpha)
+        elif torch.equal(wa, wb):
+            modules[key] = wa.clone()
+        else:
+            raise CheckpointError(f"{key}: a tensor of {wa.dtype} that differs between {a}, {b}")
+    agent = {k: v for k, v in second["agent"].items() if k != "optimizer"}
+    agent["modules"] = type(mb)(modules)
+    keep = {k: second[k] for k in ("config", "contract", "counters") if k in second}
+    return {**keep, "agent": agent, "interpolated": {"a": str(a), "b": str(b), "alpha": alpha}}
+
+
+def main() -> None:
+    from f1exp.checkpoint import save_checkpoint
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("a", type=Path, help="checkpoint A (alpha = 0)")
+    parser.add_argument("b", type=Path, help="checkpoint B (alpha = 1), of A's architecture")
+    parser.add_argument("--alpha", type=float, required=True, help="the share of B, in [0, 1]")
+    parser.add_argument("--out", type=Path, required=True, help="the checkpoint to write")
+    args = parser.parse_args()
+    save_checkpoint(args.out, interpolate(args.a, args.b, args.alpha))
+    print(f"wrote {args.out}: {1 - args.alpha:g} x {args.a} + {args.alpha:g} x {args.b}")
+
+
+if __name__ == "__main__":
+    main()
