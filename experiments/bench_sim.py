@@ -4,7 +4,7 @@ against f1tenth_gym, run side by side.
 
     uv run python experiments/bench_sim.py [--backends mujoco single_track] [--steps 2000]
         [--tracks oval spielberg] [--ray-geoms mesh box]
-        [--env [--workers 1 2] [--repeats 5] [--control-dt 0.04] [--cars 2]
+        [--env [--workers 1 2] [--repeats 5] [--control-dt 0.04] [--cars 2 [--chunks 50]]
                [--peer f1tenth_gym|none]
                [--f1tenth-gym-source git+https://github.com/f1tenth/f1tenth_gym@main]]
 
@@ -30,8 +30,9 @@ With `--cars` N > 1 each round also times N cars racing in f1exp.make_parallel_e
 car's LiDAR sees the others' bodies, car-car contact checked every step) on the race grid
 (conf/race/default.yaml), each car under its own pure pursuit, one control step advancing every car;
 a crash of any car resets the race inside the timing. Its rows give the ratio to the same backend's
-one-car env ("x 1 car"), and f1tenth_gym runs at num_agents=N from the same grid poses beside its
-one-car run. f1tenth_gym (f110_gym's F110Env through gym.make, one car, RK4 at 0.01 s, 1080 beams
+one-car env ("x 1 car"; per round too, and, with `--chunks` > 0, from both envs stepped in
+alternating chunks of `--chunk` steps after the rounds, which a host's drifting speed affects
+least), and f1tenth_gym runs at num_agents=N from the same grid poses beside its one-car run. f1tenth_gym (f110_gym's F110Env through gym.make, one car, RK4 at 0.01 s, 1080 beams
 over 4.7 rad, its defaults) steps its physics at 0.01 s and scans at every physics step, so one
 control step there is control_dt / 0.01 env.step calls (4 RK4 steps and 4 scans at 25 Hz), each with
 its iTTC crash check. It drives on a map rasterised in the run from the same track's walls at 0.05
@@ -205,66 +206,112 @@ def env_overrides(name: str, args) -> list[str]:
     return [*sim_config(name)[1], *track, "env.lidar.noise_std=0.0", *rate]
 
 
-def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
+class OneCar:
     """The full RaceEnv driven by pure pursuit along the centerline at --speed (the steering
-    computed outside the timing), a crash resetting inside it."""
-    import f1exp
+    computed outside the timing), a crash resetting inside it; `run(steps, clock)` times them."""
 
-    overrides = env_overrides(name, args)
-    if workers > 1:
-        return None, bench_workers(overrides, args, workers)
-    env = f1exp.make_env(*overrides)
-    scaler = env.unwrapped.actions
-    wheelbase = float(instantiate(group_option("vehicle", "f1tenth")).wheelbase)
-    speed = 2.0 * (args.speed - scaler.v_min) / (scaler.v_max - scaler.v_min) - 1.0
-    env.reset(seed=0)
-    env.step(np.zeros(2, np.float32))  # untimed: compiled code loads on its first calls
-    _, info = env.reset(seed=0)
-    s, clock = 0.0, Clock()
-    for _ in range(args.steps):
-        steer, s = pursuit(env.unwrapped.track, info["pose"], s, args.lookahead, wheelbase)
-        action = np.array([steer / scaler.steer_max, speed], np.float32)
-        with clock:
-            _, _, terminated, truncated, info = env.step(action)
+    def __init__(self, name: str, args) -> None:
+        import f1exp
+
+        self.env = f1exp.make_env(*env_overrides(name, args))
+        self.args, self.scaler = args, self.env.unwrapped.actions
+        self.wheelbase = float(instantiate(group_option("vehicle", "f1tenth")).wheelbase)
+        self.env.reset(seed=0)
+        self.env.step(np.zeros(2, np.float32))  # untimed: compiled code loads on its first calls
+        _, self.info = self.env.reset(seed=0)
+        self.s = 0.0
+
+    def run(self, steps: int, clock: Clock) -> None:
+        env, args, scaler = self.env, self.args, self.scaler
+        speed = 2.0 * (args.speed - scaler.v_min) / (scaler.v_max - scaler.v_min) - 1.0
+        for _ in range(steps):
+            steer, self.s = pursuit(
+                env.unwrapped.track, self.info["pose"], self.s, args.lookahead, self.wheelbase
+            )
+            action = np.array([steer / scaler.steer_max, speed], np.float32)
+            with clock:
+                _, _, terminated, truncated, self.info = env.step(action)
+                if terminated or truncated:
+                    _, self.info = env.reset()
             if terminated or truncated:
-                _, info = env.reset()
-        if terminated or truncated:
-            s = 0.0
-    env.close()
-    return args.steps / clock.cpu, args.steps / clock.wall
+                self.s = 0.0
+
+    def close(self) -> None:
+        self.env.close()
+
+
+class Race:
+    """--cars cars in make_parallel_env, each under OneCar's pure pursuit (its steering computed
+    outside the timing); any car's crash resets the race inside the timing."""
+
+    def __init__(self, name: str, args) -> None:
+        import f1exp
+
+        self.env = f1exp.make_parallel_env(*env_overrides(name, args), f"race.cars={args.cars}")
+        self.args = args
+        self.wheelbase = float(instantiate(group_option("vehicle", "f1tenth")).wheelbase)
+        self.seats = dict(zip(self.env.possible_agents, self.env.seats, strict=True))
+        self.env.reset(seed=0)
+        self.env.step({a: np.zeros(2, np.float32) for a in self.seats})  # untimed, as OneCar's
+        _, self.infos = self.env.reset(seed=0)
+        self.hints = {a: None for a in self.seats}
+
+    def run(self, steps: int, clock: Clock) -> None:
+        env, args = self.env, self.args
+        for _ in range(steps):
+            actions = {}
+            for agent, seat in self.seats.items():
+                steer, self.hints[agent] = pursuit(
+                    seat.track, self.infos[agent]["pose"], self.hints[agent], args.lookahead,
+                    self.wheelbase,
+                )  # fmt: skip
+                lo, hi = seat.actions.v_min, seat.actions.v_max
+                speed = 2.0 * (args.speed - lo) / (hi - lo) - 1.0
+                actions[agent] = np.array([steer / seat.actions.steer_max, speed], np.float32)
+            with clock:
+                _, _, terminated, truncated, self.infos = env.step(actions)
+                ended = any(terminated.values()) or any(truncated.values())
+                if ended:
+                    _, self.infos = env.reset()
+            if ended:
+                self.hints = {a: None for a in self.seats}
+
+    def close(self) -> None:
+        self.env.close()
+
+
+def bench_env(name: str, args, workers: int = 1) -> tuple[float | None, float]:
+    """(cpu, wall) control steps/s of OneCar over --steps steps (of `workers` processes)."""
+    if workers > 1:
+        return None, bench_workers(env_overrides(name, args), args, workers)
+    return timed(OneCar(name, args), args.steps)
 
 
 def bench_race(name: str, args) -> tuple[float, float]:
-    """--cars cars in make_parallel_env, each under bench_env's pure pursuit (its steering
-    computed outside the timing); any car's crash resets the race inside the timing."""
-    import f1exp
+    """(cpu, wall) control steps/s of Race over --steps steps."""
+    return timed(Race(name, args), args.steps)
 
-    env = f1exp.make_parallel_env(*env_overrides(name, args), f"race.cars={args.cars}")
-    wheelbase = float(instantiate(group_option("vehicle", "f1tenth")).wheelbase)
-    seats = dict(zip(env.possible_agents, env.seats, strict=True))
-    env.reset(seed=0)
-    env.step({a: np.zeros(2, np.float32) for a in seats})  # untimed, as bench_env's
-    _, infos = env.reset(seed=0)
-    hints = {a: None for a in seats}
+
+def timed(driver, steps: int) -> tuple[float, float]:
     clock = Clock()
-    for _ in range(args.steps):
-        actions = {}
-        for agent, seat in seats.items():
-            steer, hints[agent] = pursuit(
-                seat.track, infos[agent]["pose"], hints[agent], args.lookahead, wheelbase
-            )
-            lo, hi = seat.actions.v_min, seat.actions.v_max
-            speed = 2.0 * (args.speed - lo) / (hi - lo) - 1.0
-            actions[agent] = np.array([steer / seat.actions.steer_max, speed], np.float32)
-        with clock:
-            _, _, terminated, truncated, infos = env.step(actions)
-            ended = any(terminated.values()) or any(truncated.values())
-            if ended:
-                _, infos = env.reset()
-        if ended:
-            hints = {a: None for a in seats}
-    env.close()
-    return args.steps / clock.cpu, args.steps / clock.wall
+    driver.run(steps, clock)
+    driver.close()
+    return steps / clock.cpu, steps / clock.wall
+
+
+def race_by_chunks(name: str, args) -> float:
+    """Two cars' wall speed over one car's, both envs built once and stepped in alternating
+    chunks of --chunk steps (--chunks of each, the first of each untimed): both see the same
+    host speed, which drifts on a shared VM between the rounds of the table."""
+    one, race = OneCar(name, args), Race(name, args)
+    one_clock, race_clock = Clock(), Clock()
+    for k in range(args.chunks + 1):
+        first = k == 0  # pages in both envs' code paths
+        one.run(args.chunk, Clock() if first else one_clock)
+        race.run(args.chunk, Clock() if first else race_clock)
+    one.close()
+    race.close()
+    return one_clock.wall / race_clock.wall  # equal step counts: the speeds' ratio
 
 
 def grid_poses(args) -> np.ndarray:
@@ -319,6 +366,10 @@ def main() -> None:
     parser.add_argument(
         "--cars", type=int, default=1, help="--env: also N cars racing (make_parallel_env)"
     )
+    parser.add_argument(
+        "--chunks", type=int, default=50, help="--cars: alternated chunks per env (0: none)"
+    )
+    parser.add_argument("--chunk", type=int, default=200, help="--cars: control steps per chunk")
     parser.add_argument(
         "--peer", choices=["f1tenth_gym", "none"], default="f1tenth_gym", help="--env: run beside"
     )
@@ -512,6 +563,11 @@ def print_env_table(args, vehicle, lidar: LidarSensor) -> None:
     }
     print(f"x 1 car, round by round (median of each round's {args.cars}-car / 1-car wall ratio): "
           + ", ".join(f"sim={b} {v:.2f}" for b, v in paired.items()))  # fmt: skip
+    if args.chunks > 0:
+        chunked = {b: race_by_chunks(b, args) for b in race_runs}
+        print(f"x 1 car, chunk by chunk ({args.chunks} chunks of {args.chunk} control steps of "
+              f"each env, alternated, after the rounds): "
+              + ", ".join(f"sim={b} {v:.2f}" for b, v in chunked.items()))  # fmt: skip
 
 
 if __name__ == "__main__":
