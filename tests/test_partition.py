@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 
 # One process collects every selection: the test modules are imported once (pytest's importlib
@@ -29,6 +31,7 @@ print("IDS=" + json.dumps(found))
 """
 
 
+@pytest.mark.integration  # four collections of the whole suite: a check for CI, not the loop
 def test_fast_integration_and_slow_sets_run_every_test_exactly_once():
     done = subprocess.run([sys.executable, "-c", COLLECT], cwd=REPO, capture_output=True,
                           text=True, timeout=600)  # fmt: skip

@@ -60,9 +60,9 @@ def run(cmd, timeout=600):
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
     run_dir = tmp_path_factory.mktemp("smoke")
-    # 75 updates rather than the preset's 300: every part of the trainer runs, in a third of
+    # 38 updates rather than the preset's 300: every part of the trainer runs, in a sixth of
     # the time (the checks need updates, not learning).
-    done = run(train_cmd(run_dir, "trainer.train_ratio=16"))
+    done = run(train_cmd(run_dir, "trainer.train_ratio=8"))
     (run_dir / "console.txt").write_text(done.stderr)  # the progress bar's redraws among them
     return run_dir
 

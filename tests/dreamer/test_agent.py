@@ -168,7 +168,9 @@ def car_like_batch(B: int, T: int, beams: int, seed: int) -> dict:
 
 
 def test_world_model_loss_falls_on_structured_data(space, helpers):
-    agent = make_agent(space, helpers, opt__warmup=0, opt__lr=1e-3)
+    # The actor-critic's imagination kept short (2 starts per sequence, 3 steps): this test
+    # watches the world model's loss, not the behaviour learned on it.
+    agent = make_agent(space, helpers, opt__warmup=0, opt__lr=1e-3, imag_last=2, imag_length=3)
     batch = car_like_batch(8, 32, 108, seed=0)
     first = agent.train_step(batch)
     losses = [agent.train_step(batch)["loss/world_model"] for _ in range(60)]
