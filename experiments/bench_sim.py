@@ -32,8 +32,9 @@ car's LiDAR sees the others' bodies, car-car contact checked every step) on the 
 a crash of any car resets the race inside the timing. Its rows give the ratio to the same backend's
 one-car env ("x 1 car"; per round too, and, with `--chunks` > 0, from both envs stepped in
 alternating chunks of `--chunk` steps after the rounds, which a host's drifting speed affects
-least), and f1tenth_gym runs at num_agents=N from the same grid poses beside its one-car run. f1tenth_gym (f110_gym's F110Env through gym.make, one car, RK4 at 0.01 s, 1080 beams
-over 4.7 rad, its defaults) steps its physics at 0.01 s and scans at every physics step, so one
+least), and f1tenth_gym runs at num_agents=N from the same grid poses beside its one-car run.
+f1tenth_gym (f110_gym's F110Env through gym.make, one car, RK4 at 0.01 s, 1080 beams over 4.7
+rad, its defaults) steps its physics at 0.01 s and scans at every physics step, so one
 control step there is control_dt / 0.01 env.step calls (4 RK4 steps and 4 scans at 25 Hz), each with
 its iTTC crash check. It drives on a map rasterised in the run from the same track's walls at 0.05
 m/px (experiments/peers/f1tenth_map.py: the road free, the rest occupied), under the same pure
