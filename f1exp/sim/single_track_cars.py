@@ -33,6 +33,10 @@ from f1exp.sim.fleet import Fleet
 from f1exp.sim.planar_rays import PlanarRayCaster
 from f1exp.sim.single_track import SingleTrackBackend
 
+# Up to this many cars (6 pairs) the pair-distance test in Python costs less than the
+# compiled contact call it saves; beyond, the compiled test runs every step.
+PAIR_TEST_CARS = 4
+
 
 class SingleTrackCars(Fleet):
     def __init__(self, first: SingleTrackBackend, count: int, fault_speed: float) -> None:
@@ -143,7 +147,7 @@ class SingleTrackCars(Fleet):
     def _all_apart(self, states: list[CarState]) -> bool:
         """Whether no two cars come near enough to touch (a few cars: in Python, cheaper than
         a compiled call; more: the compiled test decides)."""
-        if self.count > 4:
+        if self.count > PAIR_TEST_CARS:
             return False
         far = self._apart
         for i, a in enumerate(states):
