@@ -21,10 +21,12 @@ others' bodies. On top of RaceEnv's rules, the race's (conf/race/default.yaml, R
 - a car whose episode ended leaves `agents` and stands where it is (target speed 0), an
   obstacle to the others, until the next reset.
 
-Cars may drive under different observation contracts (`car_envs`: a checkpoint's speed scale,
-action envelope or pooling, f1exp.agents.drivers), all on one LiDAR geometry (the fleet casts
-one sensor). With env.new_track_each_episode every reset builds a new track (its seed drawn
-from the reset's) and a fleet on it.
+Every racing car's scan is measured and pooled in one compiled call per step
+(f1exp.sensors.lidar.ScanBatch: the same numbers and draws as each car's own) where the cars pool
+alike. Cars may drive under different observation contracts (`car_envs`: a checkpoint's speed scale,
+action envelope or pooling, f1exp.agents.drivers), all on one LiDAR geometry (the fleet casts one
+sensor). With env.new_track_each_episode every reset builds a new track (its seed drawn from the
+reset's) and a fleet on it.
 
 Reset options: {"poses": [[x, y, yaw], ...]} places the cars exactly there instead of the grid
 (others are warned of and ignored: PettingZoo's API test passes some).

@@ -70,7 +70,8 @@ class RaceRules:
 
 
 def race_order(progress: list[float]) -> list[int]:
-    """Each car's position (1 = leading) from its laps driven since the start line."""
+    """Each car's position (1 = leading) from how far it has driven since the start line (laps
+    or metres: only the order counts); level cars rank by index."""
     # reverse keeps the sort stable: of two cars level, the lower index ranks first
     order = sorted(range(len(progress)), key=progress.__getitem__, reverse=True)
     position = [0] * len(progress)

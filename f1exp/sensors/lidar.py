@@ -2,6 +2,8 @@
 
 `preprocess_scan` is the single function that turns a raw scan into the agent's observation; the
 simulated env and the ROS 2 driver node both call it, so a policy sees the same thing on the car.
+`ScanBatch` measures and pools several cars' scans at once (the multi-car env) with the same
+compiled loops, bit for bit.
 """
 
 from __future__ import annotations

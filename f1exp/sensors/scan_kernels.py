@@ -1,4 +1,5 @@
-"""The per-beam loops of `LidarSensor.measure` and `preprocess_scan`, compiled (numba).
+"""The per-beam loops of `LidarSensor.measure` and `preprocess_scan` (and of `ScanBatch`, which
+runs both for several cars in one call), compiled (numba).
 
 Both run on every env step over all 1080 beams, where numpy's cost is its per-call overhead
 (about ten array operations each) rather than the arithmetic. Each loop does, per beam, the
@@ -40,7 +41,7 @@ def measured_and_pooled(truth, noise, noise_std, dropped, min_range, max_range, 
                         pool_range):  # fmt: skip
     """Several cars' scans at once: row k of `truth` (cars, beams) as noisy_clipped with car k's
     noise_std[k], min_range[k], max_range[k] (noise and dropped: (cars, beams), a car's row
-    used only where its noise_std / dropout flag says it drew one; (cars, 0): none), then
+    used only where its noise_std > 0 / where it drops a beam; (cars, 0): none), then
     min_pool'ed with `downsample` and `pool_range`. (measured float64 (cars, beams), pooled
     float32 (cars, beams // downsample)): row k bit-equal to the one-car kernels'."""
     cars, beams = truth.shape

@@ -1,12 +1,13 @@
 """sim=single_track with several cars: independent single-track dynamics on shared walls.
 
-Each car is a SingleTrackBackend twin (its own state and steering delay; walls, caster and
-model shared). Per step every car advances its control period alone (wall contacts as for one
-car), then the footprints are tested against each other at the period's end (f1exp.sim.cars,
-separating axes, compiled for all pairs at once). With the planar caster every car's scan, the
-other cars' bodies included, comes from one compiled call per step, made at the first scan
-asked for (PlanarRayCaster.cast_many). The model has no contact forces, so a car at fault in
-a car-car contact is put back at its pose from the start of the step, at rest: it cannot drive
+Each car is a SingleTrackBackend twin (its own state and steering delay; walls, caster and model
+shared). Per step every car advances its control period alone (wall contacts as for one car), then
+the footprints are tested against each other at the period's end (f1exp.sim.cars, separating axes,
+compiled for all pairs at once), unless no two cars are within reach of each other (most steps: a
+distance test in Python, and the caster makes the body boxes itself). With the planar caster every
+car's scan, the other cars' bodies included, comes from one compiled call per step, made at the
+first scan asked for (PlanarRayCaster.cast_many). The model has no contact forces, so a car at fault
+in a car-car contact is put back at its pose from the start of the step, at rest: it cannot drive
 through the other car, which goes on. (At the period's end only: cars closing faster than a
 footprint's length per control period, 14 m/s at 25 Hz, could pass through each other unseen.)
 """
@@ -107,15 +108,19 @@ class SingleTrackCars(Fleet):
         return self.cars[car].state
 
     def contacts(self, car: int) -> list[Contact]:
-        found = [Contact("wall")] if self.cars[car].collision else []
-        if self._touching:
-            found += contacts_from_codes(self._codes, self._touching)[car]
-        return found
+        return self._contact_lists()[car]
 
     def contact_records(self) -> list[list[dict]]:
-        if self._touching or any(car.collision for car in self.cars):
-            return super().contact_records()
-        return [[] for _ in self.cars]  # most steps: no contact at all
+        return [[c.as_dict() for c in hits] for hits in self._contact_lists()]
+
+    def _contact_lists(self) -> list[list[Contact]]:
+        """Every car's contacts of the last step: its wall contact first, then the cars."""
+        found = [[Contact("wall")] if car.collision else [] for car in self.cars]
+        if self._touching:  # most steps none: no lists built from the codes
+            by_car = contacts_from_codes(self._codes, self._touching)
+            for hits, cars in zip(found, by_car, strict=True):
+                hits += cars
+        return found
 
     def wall_contact(self, car: int) -> bool:
         return self.cars[car].collision
