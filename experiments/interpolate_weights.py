@@ -21,9 +21,8 @@ from pathlib import Path
 
 
 def interpolate(a: Path, b: Path, alpha: float) -> dict:
-    """The checkpoint payload whose agent weights lie `alpha` of the way from A's to B's."""
-    import torch
-
+    """The checkpoint payload whose agent weights lie `alpha` of the way from A's to B's (the
+    averaged actors' too, where both keep one)."""
     from f1exp.checkpoint import CheckpointError, load_checkpoint
 
     if not 0.0 <= alpha <= 1.0:
@@ -31,11 +30,25 @@ def interpolate(a: Path, b: Path, alpha: float) -> dict:
     first, second = load_checkpoint(a), load_checkpoint(b)
     if first.get("contract") != second.get("contract"):
         raise CheckpointError(f"{a} and {b} observe under different contracts: no interpolation")
-    ma, mb = first["agent"]["modules"], second["agent"]["modules"]
+    agent = {k: v for k, v in second["agent"].items() if k not in ("optimizer", "actor_ema")}
+    agent["modules"] = _lerp(first["agent"]["modules"], second["agent"]["modules"], alpha, a, b)
+    ema_a, ema_b = first["agent"].get("actor_ema"), second["agent"].get("actor_ema")
+    if ema_a is not None and ema_b is not None:  # else the loading agent starts it afresh
+        agent["actor_ema"] = _lerp(ema_a, ema_b, alpha, a, b)
+    keep = {k: second[k] for k in ("config", "contract", "counters") if k in second}
+    return {**keep, "agent": agent, "interpolated": {"a": str(a), "b": str(b), "alpha": alpha}}
+
+
+def _lerp(ma: dict, mb: dict, alpha: float, a: Path, b: Path) -> dict:
+    """One state dict's floating tensors lerped; every other tensor must be equal in both."""
+    import torch
+
+    from f1exp.checkpoint import CheckpointError
+
     if list(ma) != list(mb):
         differ = sorted(set(ma) ^ set(mb)) or "their order"
         raise CheckpointError(f"{a} and {b} hold different modules ({differ})")
-    modules = {}
+    out = {}
     for key, wa in ma.items():
         wb = mb[key]
         if wa.shape != wb.shape or wa.dtype != wb.dtype:
@@ -43,15 +56,12 @@ def interpolate(a: Path, b: Path, alpha: float) -> dict:
                 f"{key}: {tuple(wa.shape)} {wa.dtype} in {a}, {tuple(wb.shape)} {wb.dtype} in {b}"
             )
         if wa.is_floating_point():
-            modules[key] = torch.lerp(wa, wb, alpha)
+            out[key] = torch.lerp(wa, wb, alpha)
         elif torch.equal(wa, wb):
-            modules[key] = wa.clone()
+            out[key] = wa.clone()
         else:
             raise CheckpointError(f"{key}: a tensor of {wa.dtype} that differs between {a}, {b}")
-    agent = {k: v for k, v in second["agent"].items() if k != "optimizer"}
-    agent["modules"] = type(mb)(modules)
-    keep = {k: second[k] for k in ("config", "contract", "counters") if k in second}
-    return {**keep, "agent": agent, "interpolated": {"a": str(a), "b": str(b), "alpha": alpha}}
+    return type(mb)(out)
 
 
 def main() -> None:

@@ -92,6 +92,7 @@ ADDED_SETTINGS = {
     "agent.compute_world_model": False,  # the world model's update ran in float32
     "agent.rssm.batched_weight_grad": True,  # the same maths either way
     "agent.imag_action_clip": False,  # imagined actions were fed to the model unclipped
+    "agent.actor_ema": {"rate": 0.0},  # no averaged actor was kept
 }
 # Encoder nodes saved with a `name` (before encoders were chosen by `_target_`).
 LEGACY_ENCODERS = {

@@ -17,6 +17,8 @@ policy:                 # what f1exp-eval and f1exp-drive drive with: the checkp
   latent: sample        # sample (the reference: the posterior's latent is sampled) | mode (its most
                         # likely class per variable: with action=mean, no random number at all)
   action: mean          # mean (the actor's mean; the reference samples) | sample
+  actor: raw            # raw (the trained actor) | ema (its weights' moving average: needs
+                        # agent.actor_ema.rate > 0 in training; the periodic evaluation too)
 replay:
   capacity: 1000000     # stored env steps over all env streams (oldest dropped first)
   batch: 16             # sequences per update
@@ -59,6 +61,10 @@ actor_input_grad: false
 # clips what it executes (the actor's samples, mean + std x noise, reach past the bounds, where
 # the replay holds no data and the model extrapolates); false: the reference (unclipped)
 imag_action_clip: false
+# A moving average of the actor's weights for acting (agent.policy.actor=ema), updated after every
+# update: theta_ema += rate (theta - theta_ema); the data is collected with the actor itself.
+# 0: none (the reference keeps none).
+actor_ema: {rate: 0.0}
 slowreg: 1.0            # critic regulariser towards the slow critic's prediction
 slowtar: false          # reference: returns bootstrap from the fast critic; true = slow critic
 slow_critic: {rate: 0.02, every: 1}

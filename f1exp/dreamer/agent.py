@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import logging
 import os
 import time
@@ -30,6 +31,7 @@ COMPILE_CACHE = Path.home() / ".cache" / "f1exp" / "torchinductor"
 # process shares one filter_step and img_step code object and every MLP one wrapper, each
 # instance and grad mode being a variant; past the limit dynamo silently runs the rest eagerly.
 COMPILED_VARIANTS = 64
+ACTORS = ("raw", "ema")  # agent.policy.actor: the trained actor, or its weights' moving average
 
 
 class PolicyState(NamedTuple):
@@ -66,6 +68,7 @@ class DreamerAgent:
         self.ac = ActorCritic(self.wm.rssm.feat_dim, act_dim, agent, model.units)
         self.modules = nn.ModuleDict(dict(wm=self.wm, ac=self.ac)).to(self.device)
         self.wm.twohot.to(self.device)
+        self.actor_ema = self._averaged_actor(agent.actor_ema)
         self.opt = LaProp(self.param_groups(), **agent.opt)
         self.updates = 0
         self.nonfinite_skips = 0
@@ -80,6 +83,40 @@ class DreamerAgent:
         m = agent.cpu_memory
         if self.device.type == "cpu" and m.retain:
             retain_freed_memory(m.mmap_threshold, m.trim_threshold, m.top_pad)
+
+    def _averaged_actor(self, ema: Any) -> nn.Module | None:
+        """agent.actor_ema: an exponential moving average of the actor's weights, for acting
+        only (agent.policy.actor=ema); training data is collected with the actor itself. Kept
+        outside `modules`, so checkpoints without it load as before."""
+        rate = float(ema.rate)
+        if not 0.0 <= rate <= 1.0:
+            raise ValueError(f"agent.actor_ema.rate must be in [0, 1], got {ema.rate}")
+        if rate == 0.0:
+            return None
+        return copy.deepcopy(self.ac.actor).requires_grad_(False).eval()
+
+    @torch.no_grad()
+    def update_actor_ema(self) -> None:
+        """theta_ema <- theta_ema + rate (theta - theta_ema), after each applied update."""
+        if self.actor_ema is not None:
+            ema, live = list(self.actor_ema.parameters()), list(self.ac.actor.parameters())
+            torch._foreach_lerp_(ema, live, float(self.cfg.actor_ema.rate))
+
+    def acting_with(self, actor: str) -> DreamerAgent:
+        """This agent (`raw`), or a view of it that acts with the averaged actor (`ema`): the
+        same world model, no weights copied; for driving only, never for training."""
+        if actor not in ACTORS:
+            raise ValueError(f"agent.policy.actor must be one of {ACTORS}, got {actor!r}")
+        if actor == "raw":
+            return self
+        if self.actor_ema is None:
+            raise ValueError(
+                "agent.policy.actor=ema: this agent keeps no averaged actor "
+                "(train with agent.actor_ema.rate > 0)"
+            )
+        view = copy.copy(self)
+        view.ac = nn.ModuleDict(dict(actor=self.actor_ema))  # what acting reads: ac.actor
+        return view
 
     def resolve_compute(self) -> ComputeChoice:
         """agent.compute_dtype and agent.compute_world_model as this machine runs them: as
@@ -273,6 +310,7 @@ class DreamerAgent:
             slow = self.cfg.slow_critic
             if self.updates % slow.every == 0:
                 self.ac.critic.update_slow(slow.rate)
+            self.update_actor_ema()
             self.updates += 1
         else:
             self.nonfinite_skips += 1
@@ -296,6 +334,8 @@ class DreamerAgent:
             "updates": self.updates,
             "nonfinite_skips": self.nonfinite_skips,
         }
+        if self.actor_ema is not None:
+            state["actor_ema"] = self.actor_ema.state_dict()
         if with_optimizer:
             state["optimizer"] = self.opt.state_dict()
         if self.compute is not None:  # what auto chose and why, for a resumed run and the record
@@ -307,8 +347,14 @@ class DreamerAgent:
         choice is kept where this agent has yet to decide one (an `auto` setting) and the
         state's was decided for the same settings on the same machine (CPU model and class,
         torch threads); on another machine `auto` decides again. Explicit settings decide
-        for themselves."""
+        for themselves. An averaged actor absent from the state (a checkpoint trained
+        without one) starts from the state's actor."""
         self.modules.load_state_dict(state["modules"])
+        if self.actor_ema is not None:
+            if "actor_ema" in state:
+                self.actor_ema.load_state_dict(state["actor_ema"])
+            else:
+                self.actor_ema.load_state_dict(self.ac.actor.state_dict())
         self._adopt_compute(state.get("compute"))  # absent in checkpoints before auto
         if "optimizer" in state:
             self.opt.load_state_dict(state["optimizer"])

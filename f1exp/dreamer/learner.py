@@ -56,7 +56,7 @@ class DreamerLearner:
 
     def policy(self) -> DreamerPolicy:
         return DreamerPolicy(
-            self.agent,
+            self.agent.acting_with(str(self.acting.get("actor", "raw"))),
             self.device,
             explore=self.acting.action == "sample",
             latent=str(self.acting.latent),

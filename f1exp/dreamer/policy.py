@@ -121,13 +121,15 @@ class DreamerPolicy(Policy):
         frozen: bool = True,
         latent: str = "sample",
         action: str = "mean",
+        actor: str = "raw",
     ) -> DreamerPolicy:
         """The agent saved by f1exp-train (the checkpoint carries its own config), on
         context.device; refused if it was trained under another observation contract than
         context.contract (f1exp-eval, -leaderboard and -drive adopt the checkpoint's first:
         f1exp.evaluation.adoption). `frozen` (agent.policy.frozen): its readout as a frozen
         graph; `latent` (agent.policy.latent): sample | mode; `action` (agent.policy.action):
-        the actor's mean or a sample of it."""
+        the actor's mean or a sample of it; `actor` (agent.policy.actor): the trained actor
+        (`raw`) or the moving average of its weights (`ema`, agent.actor_ema)."""
         import gymnasium as gym
         import torch
         from omegaconf import OmegaConf
@@ -152,6 +154,10 @@ class DreamerPolicy(Policy):
             agent.load_state_dict(payload["agent"])
         except (RuntimeError, KeyError) as e:
             raise CheckpointError(f"checkpoint {path} does not fit this agent: {e}") from e
+        try:
+            agent = agent.acting_with(actor)
+        except ValueError as e:
+            raise ValueError(f"checkpoint {path}: {e}") from e
         return cls(
             agent,
             device,

@@ -49,6 +49,8 @@ REFERENCE = {
     "actent": 3.0e-4,  # entropy bonus
     "actor_grad": "reinforce",  # the REINFORCE gradient for every action type
     "imag_action_clip": False,  # imagined actions reach the world model as the actor drew them
+    "actor_ema.rate": 0.0,  # the reference keeps no averaged actor
+    "policy.actor": "raw",  # and acts with the trained one
     "slowreg": 1.0,  # critic regulariser towards the slow critic
     "slowtar": False,  # returns bootstrap from the fast critic
     "slow_critic.rate": 0.02,  # EMA rate per update
