@@ -141,6 +141,9 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--length", type=int, default=64)
     p.add_argument("--beams", type=int, default=108, help="lidar observation size")
+    p.add_argument(
+        "--no-flops", action="store_true", help="skip counting each side's FLOPs per update"
+    )
     return p.parse_args()
 
 
@@ -171,6 +174,40 @@ class Sheeprl(Driver):
 
     def time(self, warmup: int, updates: int) -> list[float]:
         return self.ask({"warmup": warmup, "updates": updates})["seconds"]
+
+    def flops(self) -> int:
+        """One update's matmul FLOPs (the driver counts them with torch's FlopCounterMode)."""
+        return int(self.ask({"flops": True})["flops"])
+
+
+# Our settings that change how an update computes, not what: left out when counting its FLOPs.
+HOW = ("compile", "compile_after", "compile_mlps", "compute_dtype", "compute_world_model")
+
+
+def count_flops(update) -> int:
+    """The matmul FLOPs (matmuls, convolutions: what torch's FlopCounterMode counts) of one
+    call of `update`, forward and backward: the work, whatever dtype or compiler runs it."""
+    from torch.utils.flop_counter import FlopCounterMode
+
+    with FlopCounterMode(display=False) as counter:
+        update()
+    return int(counter.get_total_flops())
+
+
+def matmul_rate(threads: int, n: int = 2048, repeats: int = 5) -> float:
+    """GFLOP/s of an n x n x n float32 matmul at this thread count (median of `repeats` after a
+    warm-up): the ceiling a matmul-bound float32 update can approach on this machine."""
+    import numpy as np
+    import torch
+
+    a, b = torch.randn(n, n), torch.randn(n, n)
+    a @ b
+    seconds = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        a @ b
+        seconds.append(time.perf_counter() - start)
+    return 2 * n**3 / float(np.median(seconds)) / 1e9
 
 
 def precision_of(agent) -> str:
@@ -219,7 +256,8 @@ def main() -> None:
     # (size, label) -> seconds / parameter counts / precision / compile seconds; failures: label ->
     # why a sheeprl setting did not run
     results, counts, precision, compile_seconds, failures = {}, {}, {}, {}, {}
-    peer_info = {}
+    peer_info, flops, work = {}, {}, {}  # flops: (size, label) -> FLOPs; work: cached counts
+    ceiling = matmul_rate(args.threads)
     for size in args.sizes:
         preset, shape, agent_sets, encoder_sets, peer_size = SIZES[size]
         model = OmegaConf.merge(group_option("model", preset), OmegaConf.from_dotlist(shape))
@@ -234,6 +272,15 @@ def main() -> None:
                 "model": model,
             }
             cfg = OmegaConf.merge(base, parts)  # the whole root
+            what = tuple(x for x in sets if x.split("=")[0] not in HOW)
+            if (size, what) not in work and not args.no_flops:  # eager float32: the same work
+                how = ["compile=false", "compute_dtype=float32", "compute_world_model=false"]
+                counted = OmegaConf.merge(cfg, {"agent": OmegaConf.from_dotlist(how)})
+                counter = build_agent(counted, obs_space, act_space, "cpu")
+                counter.train_step(batch)  # the first update's one-off work left out
+                work[size, what] = count_flops(lambda a=counter: a.train_step(batch))
+                del counter
+            flops[size, label] = work.get((size, what))
             torch.manual_seed(0)
             agents[label] = build_agent(cfg, obs_space, act_space, "cpu")
             results[size, label] = []
@@ -254,6 +301,9 @@ def main() -> None:
                 failures[size, label] = str(err).strip().splitlines()[-1]
                 continue
             peer_info[size] = peers[label].info
+            if (size, "sheeprl") not in work and not args.no_flops:  # its settings: same work
+                work[size, "sheeprl"] = peers[label].flops()
+            flops[size, label] = work.get((size, "sheeprl"))
             results[size, label] = []
             counts[size, label] = peers[label].info["params"]
             precision[size, label] = PRECISION[setting[1]]
@@ -278,7 +328,8 @@ def main() -> None:
     print(
         f"{machine_line(load_before)}; "
         f"{args.threads} threads each side, batch {B} x {T}, {args.repeats} interleaved repeats x "
-        f"({args.warmup} warm-up + {args.updates} timed updates)"
+        f"({args.warmup} warm-up + {args.updates} timed updates); float32 matmul 2048^3 at "
+        f"{args.threads} threads: {ceiling:.1f} GFLOP/s"
     )
     info = next(iter(peer_info.values()), {})
     overrides = " ".join(o for o in info.get("overrides", []) if not o.startswith(("algo=", "fab")))
@@ -293,7 +344,7 @@ def main() -> None:
     head = (
         f"{'size':4s} {'side':29s} {'prec':4s} {'WM':>10s} {'actor':>9s} {'critic':>9s} "
         f"{'total':>10s} {'s/update':>9s} {'min':>7s} {'n':>3s} {'x peer best':>11s} "
-        f"{'compile s':>9s}"
+        f"{'compile s':>9s} {'GFLOP':>6s} {'GFLOP/s':>7s}"
     )
     print(head)
     print("-" * len(head))
@@ -311,10 +362,14 @@ def main() -> None:
             if not label.startswith("sheeprl") and prec in best:
                 ratio = f"{medians[best[prec]] / medians[label]:.2f}"
             compiled = compile_seconds.get((size, label))
+            work_done = flops.get((size, label))
+            gflop = f"{work_done / 1e9:.0f}" if work_done else ""
+            rate = f"{work_done / 1e9 / medians[label]:.1f}" if work_done else ""
             print(
                 f"{size:4s} {label:29s} {prec:4s} {c['world_model']:>10,} {c['actor']:>9,} "
                 f"{c['critic']:>9,} {sum(c.values()):>10,} {medians[label]:>9.3f} {min(s):>7.3f} "
-                f"{len(s):>3d} {ratio:>11s} {f'{compiled:.1f}' if compiled else '':>9s}"
+                f"{len(s):>3d} {ratio:>11s} {f'{compiled:.1f}' if compiled else '':>9s} "
+                f"{gflop:>6s} {rate:>7s}"
             )
         preset, shape, agent_sets, encoder_sets, peer_size = SIZES[size]
         ours = " ".join(
@@ -334,7 +389,10 @@ def main() -> None:
         "s/update: wall-clock median over every timed update, min: fastest; x peer best: "
         "sheeprl's fastest median of the same precision over ours; parameters: the trained ones "
         "(the target / slow critic not counted); ours default: imag_last=32, imagination from "
-        "the last 32 of the 64 replayed states (half the actor-critic work)"
+        "the last 32 of the 64 replayed states (half the actor-critic work); GFLOP: one update's "
+        "matmul work, forward and backward (torch's FlopCounterMode, counted eagerly in float32: "
+        "dtype and compiler change how, not what), GFLOP/s: that over the median, against the "
+        "matmul line above"
     )
 
 

@@ -186,6 +186,13 @@ def main() -> None:
     )
     for line in sys.stdin:
         request = json.loads(line)
+        if request.get("flops"):  # one update's matmul FLOPs, counted by torch's dispatcher
+            from torch.utils.flop_counter import FlopCounterMode
+
+            with FlopCounterMode(display=False) as counter:
+                update()
+            reply({"flops": counter.get_total_flops()})
+            continue
         for _ in range(request["warmup"]):
             update()
         seconds, cpu = [], []
