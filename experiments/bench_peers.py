@@ -31,6 +31,11 @@ headline), and the float32 eager rows into each other. The first warm-up update 
 setting compiles (from inductor's on-disk cache when an earlier run compiled the same shapes);
 its seconds are the "compile s" column.
 
+Work is counted, not assumed: each row's matmul FLOPs per update (forward and backward, torch's
+FlopCounterMode; ours counted on an eager float32 copy of the row's agent, sheeprl's by its driver)
+and the rate it ran at (GFLOP/s), against a 2048^3 float32 matmul's rate at the same thread count
+(the machine line): the ceiling a matmul-bound update can approach. --no-flops skips the counts.
+
 Repeats are interleaved (ours, sheeprl, sheeprl, ours, ...), each with --warmup untimed updates
 and --updates timed ones; the table gives medians (and minima) over every timed update.
 torch.set_num_threads(--threads) is called on both sides before any other torch work.
