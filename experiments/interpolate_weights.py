@@ -9,7 +9,8 @@ start's robustness with the fine-tune's gains. Here the question is whether a po
 MuJoCo fine-tune and its fine-tune on both simulators keeps each one's circuits.
 
 Every floating-point tensor of the agent (world model, actor, critic, the slow critic, the
-return statistics) is interpolated; any other tensor must be equal in both. The written file is
+return statistics, and the averaged actor where both keep one, agent.actor_ema) is interpolated;
+any other tensor must be equal in both. The written file is
 a weights-only checkpoint (as `--weights-only` exports) with B's config, contract and counters,
 no evaluation record (it was B's), and `interpolated: {a, b, alpha}` naming its parents.
 """
