@@ -19,6 +19,8 @@ policy:                 # what f1exp-eval and f1exp-drive drive with: the checkp
   action: mean          # mean (the actor's mean; the reference samples) | sample
   actor: raw            # raw (the trained actor) | ema (its weights' moving average: needs
                         # agent.actor_ema.rate > 0 in training; the periodic evaluation too)
+  speed_factor: 1.0     # the target speed sent is the actor's times this (a margin chosen at
+                        # deployment; the world model is fed the action sent)
 replay:
   capacity: 1000000     # stored env steps over all env streams (oldest dropped first)
   batch: 16             # sequences per update

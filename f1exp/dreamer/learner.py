@@ -9,6 +9,7 @@ from collections.abc import Mapping
 import numpy as np
 import torch
 
+from f1exp.envs.factory import build_actions
 from f1exp.learners.protocol import Updates
 
 from .agent import DreamerAgent, param_summary
@@ -26,6 +27,7 @@ class DreamerLearner:
         self.device = torch.device(device)
         self.agent = DreamerAgent(obs_space, act_space, cfg, self.device)
         self.acting = cfg.agent.policy  # how evaluation drives (latent, action): as f1exp-eval
+        self.actions = build_actions(cfg.env)  # for agent.policy.speed_factor
         r = cfg.agent.replay
         self.replay = Replay.from_config(r, obs_space, act_space, int(t.num_envs), int(cfg.seed))
         self.ratio = Ratio(float(t.train_ratio), int(r.batch * r.length))
@@ -60,6 +62,8 @@ class DreamerLearner:
             self.device,
             explore=self.acting.action == "sample",
             latent=str(self.acting.latent),
+            speed_factor=float(self.acting.get("speed_factor", 1.0)),
+            actions=self.actions,
         )
 
     def start(self) -> dict[str, str]:

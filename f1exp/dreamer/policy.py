@@ -7,15 +7,21 @@ numbers, a third of the time per step.
 Its random numbers (the latent sample; the action's, when it samples one) come from its own
 torch.Generator, seeded by `seed(episode seed)` before each evaluation episode (and with 0 when
 built): an episode repeats exactly, whatever else draws from torch's global RNG.
+
+`speed_factor` (agent.policy.speed_factor) drives the actor's target speeds times a factor, a
+margin set at deployment: the recurrent state gets the action actually sent, so the world model
+filters what the car did.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from f1exp.agents.policy import Policy, PolicyContext
+from f1exp.envs.actions import ActionScaler
 
 LATENTS = ("sample", "mode")  # agent.policy.latent
 ACTIONS = ("mean", "sample")  # agent.policy.action
@@ -30,17 +36,26 @@ class DreamerPolicy(Policy):
         frozen_for=None,
         latent: str = "sample",
         seed: int = 0,
+        speed_factor: float = 1.0,
+        actions: ActionScaler | None = None,
     ) -> None:
         """`frozen_for`: an observation space, to run the readout as a frozen graph for it
         (only for an agent whose weights no longer change). `explore`: sample the action
         (else the actor's mean); `latent`: `sample` the posterior's latent (the reference) or
-        take its `mode` (no random number at all with explore=False)."""
+        take its `mode` (no random number at all with explore=False). `speed_factor`: the
+        target speed sent is the actor's times this (needs `actions`, the action contract)."""
         import torch
 
         from .agent import PolicyState
 
         if latent not in LATENTS:
             raise ValueError(f"agent.policy.latent must be one of {LATENTS}, got {latent!r}")
+        if not (math.isfinite(speed_factor) and speed_factor > 0):
+            raise ValueError(f"agent.policy.speed_factor must be > 0, got {speed_factor!r}")
+        if speed_factor != 1.0 and actions is None:
+            raise ValueError("agent.policy.speed_factor needs the action contract (actions=)")
+        self.speed_factor = float(speed_factor)
+        self.actions = actions
         self.torch = torch
         self._state = PolicyState
         self.agent = agent
@@ -97,9 +112,10 @@ class DreamerPolicy(Policy):
                 k: torch.as_tensor(np.asarray(v, np.float32)[None], device=self.device)
                 for k, v in obs.items()
             }
-            action, self.state = self.agent.policy_readout(
+            action, state = self.agent.policy_readout(
                 batch, deter, self.explore, uniform, noise, self.sample_latent
             )
+            stoch = state.stoch
         else:
             inputs = [
                 torch.from_numpy(np.asarray(obs[k], np.float32)[None]).to(self.device)
@@ -109,9 +125,19 @@ class DreamerPolicy(Policy):
             noise = self._unused_noise if noise is None else noise
             with torch.inference_mode():
                 action, stoch = self._readout(deter, uniform, noise, *inputs)
-            self.state = self._state(deter, stoch, action)
+        action = self._slowed(action)
+        self.state = self._state(deter, stoch, action)
         self.first = False
         return action[0].detach().cpu().numpy().astype(np.float32)
+
+    def _slowed(self, action):
+        """`action` with its target speed times speed_factor, in [-1, 1] (itself at 1)."""
+        if self.speed_factor == 1.0:
+            return action
+        a = self.actions
+        speed = a.v_min + 0.5 * (action[:, 1] + 1.0) * (a.v_max - a.v_min)
+        a1 = 2.0 * (self.speed_factor * speed - a.v_min) / (a.v_max - a.v_min) - 1.0
+        return self.torch.stack([action[:, 0], a1.clamp(-1.0, 1.0)], dim=1)
 
     @classmethod
     def from_checkpoint(
@@ -122,6 +148,7 @@ class DreamerPolicy(Policy):
         latent: str = "sample",
         action: str = "mean",
         actor: str = "raw",
+        speed_factor: float = 1.0,
     ) -> DreamerPolicy:
         """The agent saved by f1exp-train (the checkpoint carries its own config), on
         context.device; refused if it was trained under another observation contract than
@@ -129,7 +156,8 @@ class DreamerPolicy(Policy):
         f1exp.evaluation.adoption). `frozen` (agent.policy.frozen): its readout as a frozen
         graph; `latent` (agent.policy.latent): sample | mode; `action` (agent.policy.action):
         the actor's mean or a sample of it; `actor` (agent.policy.actor): the trained actor
-        (`raw`) or the moving average of its weights (`ema`, agent.actor_ema)."""
+        (`raw`) or the moving average of its weights (`ema`, agent.actor_ema); `speed_factor`
+        (agent.policy.speed_factor): the actor's target speeds times this."""
         import gymnasium as gym
         import torch
         from omegaconf import OmegaConf
@@ -164,4 +192,6 @@ class DreamerPolicy(Policy):
             explore=action == "sample",
             frozen_for=context.observation_space if frozen else None,
             latent=latent,
+            speed_factor=speed_factor,
+            actions=context.actions,
         )
