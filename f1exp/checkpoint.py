@@ -93,6 +93,7 @@ ADDED_SETTINGS = {
     "agent.rssm.batched_weight_grad": True,  # the same maths either way
     "agent.imag_action_clip": False,  # imagined actions were fed to the model unclipped
     "agent.actor_ema": {"rate": 0.0},  # no averaged actor was kept
+    "agent.policy.speed_factor": 1.0,  # evaluations drove at the actor's own speeds
 }
 # Encoder nodes saved with a `name` (before encoders were chosen by `_target_`).
 LEGACY_ENCODERS = {
