@@ -66,3 +66,34 @@ def test_a_factor_that_is_not_positive_or_lacks_the_contract_is_refused(agent):
             DreamerPolicy(agent, cpu, speed_factor=bad, actions=ACTIONS)
     with pytest.raises(ValueError, match="needs the action contract"):
         DreamerPolicy(agent, cpu, speed_factor=0.9)
+
+
+def test_the_policy_config_reaches_a_checkpoint_and_the_periodic_evaluation(tmp_path):
+    import gymnasium as gym
+    from omegaconf import OmegaConf
+
+    from f1exp.agents.build import policy_context
+    from f1exp.checkpoint import save_checkpoint
+    from f1exp.config import compose
+    from f1exp.learners.protocol import build_learner
+    from f1exp.sensors.observation import ObservationContract
+
+    cfg = compose(["experiments=smoke", "agent=dreamer"])
+    contract = ObservationContract.from_env(cfg.env)
+    torch.manual_seed(0)
+    learner = build_learner(cfg, contract.observation_space(),
+                            gym.spaces.Box(-1.0, 1.0, (2,), np.float32), "cpu")  # fmt: skip
+    path = tmp_path / "agent.pt"
+    save_checkpoint(path, {"config": OmegaConf.to_container(cfg, resolve=True),
+                           "agent": learner.state_dict(), "counters": {},
+                           "contract": contract.to_dict()})  # fmt: skip
+    obs = {k: np.full(s.shape, 0.5, np.float32) for k, s in contract.observation_space().items()}
+    context = policy_context(cfg)
+    speeds = {}
+    for f in (1.0, 0.7):
+        policy = DreamerPolicy.from_checkpoint(context, path=path, latent="mode", speed_factor=f)
+        speeds[f] = context.actions.command(*policy.act(obs).tolist())[1]
+    assert 0.7 * speeds[1.0] > context.actions.v_min  # the case where the factor shows
+    assert speeds[0.7] == pytest.approx(0.7 * speeds[1.0], abs=1e-5)
+    learner.acting = OmegaConf.create({"latent": "mode", "action": "mean", "speed_factor": 0.7})
+    assert learner.policy().speed_factor == 0.7 and learner.policy().actions == context.actions
