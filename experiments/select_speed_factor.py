@@ -1,7 +1,7 @@
 """Choose a checkpoint's speed margin (agent.policy.speed_factor) on held-out procedural tracks.
 
     uv run python experiments/select_speed_factor.py CHECKPOINT.pt [--factors 1.0 0.9 0.85 0.8]
-        [--sims mujoco single_track] [--seeds 20] [--first-seed 2147483748] [--laps 1]
+        [--sims mujoco single_track] [--seeds 30] [--first-seed 2147483748] [--laps 2]
         [--out speed_factor.csv]
 
 A learned driver can be asked for a margin at deployment: the target speed it sends is the
@@ -80,9 +80,9 @@ def main() -> None:
     ap.add_argument("checkpoint", type=Path)
     ap.add_argument("--factors", type=float, nargs="+", default=[1.0, 0.9, 0.85, 0.8])
     ap.add_argument("--sims", nargs="+", default=["mujoco", "single_track"])
-    ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--seeds", type=int, default=30)
     ap.add_argument("--first-seed", type=int, default=2**31 + 100)
-    ap.add_argument("--laps", type=int, default=1)
+    ap.add_argument("--laps", type=int, default=2)  # the leaderboard's
     ap.add_argument("--out", type=Path, default=Path("speed_factor.csv"))
     args = ap.parse_args()
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))

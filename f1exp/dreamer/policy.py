@@ -131,7 +131,9 @@ class DreamerPolicy(Policy):
         return action[0].detach().cpu().numpy().astype(np.float32)
 
     def _slowed(self, action):
-        """`action` with its target speed times speed_factor, in [-1, 1] (itself at 1)."""
+        """`action` with its target speed times speed_factor, in [-1, 1] (itself at 1): the
+        contract's mapping (ActionScaler.command, .to_action) on the tensor, so that what the
+        state keeps is what is returned, bit for bit."""
         if self.speed_factor == 1.0:
             return action
         a = self.actions
